@@ -1,0 +1,147 @@
+//! The four plugin traits. The framework calls them; it depends on no implementation.
+
+use crate::model::{Grains, Materials, Wall};
+use crate::state::State;
+use crate::{InputError, RunError, Vec2};
+
+/// One contact solve: velocities in `grains` are the free (unconstrained) velocities on
+/// entry and must satisfy non-penetration and Coulomb friction on exit.
+pub struct ContactProblem<'a> {
+    pub grains: &'a mut Grains,
+    pub walls: &'a [Wall],
+    pub materials: &'a Materials,
+    pub dt: f64,
+    pub alert_distance: f64,
+}
+
+/// What a contact solve reports. Buffers are reused from step to step.
+#[derive(Clone, Debug, Default)]
+pub struct ContactReport {
+    /// Potential contacts (pairs within the alert distance, grain–grain and grain–wall).
+    pub contacts: usize,
+    /// Contacts that carry a positive normal impulse.
+    pub active_contacts: usize,
+    /// Iterations, in equivalent sweeps over all contacts.
+    pub iterations: f64,
+    /// Single-contact updates performed.
+    pub updates: u64,
+    /// Largest length correction (m) of the last update of any contact.
+    pub residual: f64,
+    /// Whether the residual fell below the solver's tolerance within its iteration cap.
+    pub converged: bool,
+    /// The solver's convergence tolerance (m).
+    pub tolerance: f64,
+    /// Impulse of the grains on each wall over the step (N s per unit depth).
+    pub wall_impulse: Vec<Vec2>,
+    /// Active contacts per grain.
+    pub contacts_per_grain: Vec<u16>,
+}
+
+impl ContactReport {
+    /// Clears the report for a new solve over `grains` grains and `walls` walls.
+    pub fn reset(&mut self, grains: usize, walls: usize) {
+        self.contacts = 0;
+        self.active_contacts = 0;
+        self.iterations = 0.0;
+        self.updates = 0;
+        self.residual = 0.0;
+        self.converged = true;
+        self.wall_impulse.clear();
+        self.wall_impulse.resize(walls, Vec2::zeros());
+        self.contacts_per_grain.clear();
+        self.contacts_per_grain.resize(grains, 0);
+    }
+}
+
+pub trait ContactSolver: Send {
+    /// Corrects the velocities of `problem.grains`; fills `report`.
+    fn solve(&mut self, problem: ContactProblem<'_>, report: &mut ContactReport);
+
+    /// The step just solved was rejected and will be solved again with a smaller dt:
+    /// forget what it would have carried to the next step (warm start).
+    fn reject_step(&mut self) {}
+}
+
+/// What the fluid gives each grain: an explicit force and an implicit drag
+/// F = γ (u_f − v), so that the grain update can treat the drag implicitly in v.
+#[derive(Clone, Debug, Default)]
+pub struct FluidCoupling {
+    pub force: Vec<Vec2>,
+    pub drag_coefficient: Vec<f64>,
+    pub fluid_velocity: Vec<Vec2>,
+}
+
+pub trait FluidSolver: Send {
+    /// Advances the fluid one implicit step of `dt` for the grains of `state` and
+    /// writes the per-grain coupling terms.
+    fn advance(
+        &mut self,
+        state: &State,
+        dt: f64,
+        coupling: &mut FluidCoupling,
+    ) -> Result<(), RunError>;
+
+    /// Names of the observables this solver adds to `series.csv`.
+    fn observable_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
+}
+
+/// The state of one grain in the fluid, for a drag law.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct DragInput {
+    /// Fluid volume fraction ε around the grain.
+    pub porosity: f64,
+    /// |u_f − v_p|, interstitial slip speed (m/s).
+    pub slip_speed: f64,
+    pub diameter: f64,
+    pub fluid_density: f64,
+    pub fluid_viscosity: f64,
+}
+
+pub trait DragLaw: Send + Sync {
+    /// γ such that the drag force on the grain is γ (u_f − v_p).
+    fn coefficient(&self, input: &DragInput) -> f64;
+}
+
+/// A value in `series.csv`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Observation {
+    Number(f64),
+    Text(String),
+}
+
+/// Walls, grains, friction and domain a scenario contributes before the case's own.
+#[derive(Clone, Debug, Default)]
+pub struct SceneBuilder {
+    pub walls: Vec<crate::setup::WallSpec>,
+    pub grains: Vec<crate::model::GrainSpec>,
+    /// (material a, material b, μ).
+    pub friction: Vec<(String, String, f64)>,
+    /// Replaces the case's gravity (an inclined plane tilts it).
+    pub gravity: Option<Vec2>,
+    /// Used when the case gives no domain.
+    pub domain: Option<crate::state::Domain>,
+}
+
+pub trait Scenario: Send {
+    /// Adds the scenario's walls and grains. `case_gravity` is the case's gravity.
+    fn build(&mut self, case_gravity: Vec2, scene: &mut SceneBuilder) -> Result<(), InputError>;
+
+    /// Acts on the state before each step (boundary motion, recycling, buffer zones).
+    fn act(&mut self, _state: &mut State, _dt: f64) {}
+
+    /// Sees each accepted step, for observables averaged over an output interval.
+    fn after_step(&mut self, _state: &State, _report: &ContactReport, _dt: f64) {}
+
+    /// Names of the observables this scenario adds to `series.csv`.
+    fn observable_names(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// One value per name, at an output time.
+    fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
+}

@@ -1,0 +1,120 @@
+//! TOML names to plugin constructors. Built-in plugins register statically at start-up;
+//! the framework itself knows none of them.
+
+use std::collections::BTreeMap;
+
+use crate::InputError;
+use crate::plugin::{ContactSolver, DragLaw, FluidSolver, Scenario};
+use crate::state::State;
+
+/// What a contact solver is built from.
+pub struct ContactSetup<'a> {
+    /// The `[contact]` table, `solver` key removed.
+    pub params: &'a toml::Table,
+    /// Smallest grain radius of the scene (m), for length defaults.
+    pub min_radius: f64,
+}
+
+/// What a fluid solver is built from.
+pub struct FluidSetup<'a> {
+    /// The `[fluid]` table, `solver` key removed.
+    pub params: &'a toml::Table,
+    pub state: &'a State,
+    pub drag: Box<dyn DragLaw>,
+}
+
+pub type ContactFactory = fn(&ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputError>;
+pub type FluidFactory = fn(FluidSetup<'_>) -> Result<Box<dyn FluidSolver>, InputError>;
+pub type DragFactory = fn(&toml::Table) -> Result<Box<dyn DragLaw>, InputError>;
+pub type ScenarioFactory = fn(&toml::Table) -> Result<Box<dyn Scenario>, InputError>;
+
+pub struct Entry<F> {
+    pub description: &'static str,
+    pub factory: F,
+}
+
+/// The plugins a binary offers, by family.
+#[derive(Default)]
+pub struct Registry {
+    pub contact: BTreeMap<&'static str, Entry<ContactFactory>>,
+    pub fluid: BTreeMap<&'static str, Entry<FluidFactory>>,
+    pub drag: BTreeMap<&'static str, Entry<DragFactory>>,
+    pub scenario: BTreeMap<&'static str, Entry<ScenarioFactory>>,
+}
+
+/// The fluid name that builds nothing: a dry scene pays nothing for the fluid.
+pub const NO_FLUID: &str = "none";
+
+impl Registry {
+    pub fn add_contact(
+        &mut self,
+        name: &'static str,
+        description: &'static str,
+        factory: ContactFactory,
+    ) {
+        self.contact.insert(
+            name,
+            Entry {
+                description,
+                factory,
+            },
+        );
+    }
+    pub fn add_fluid(
+        &mut self,
+        name: &'static str,
+        description: &'static str,
+        factory: FluidFactory,
+    ) {
+        self.fluid.insert(
+            name,
+            Entry {
+                description,
+                factory,
+            },
+        );
+    }
+    pub fn add_drag(
+        &mut self,
+        name: &'static str,
+        description: &'static str,
+        factory: DragFactory,
+    ) {
+        self.drag.insert(
+            name,
+            Entry {
+                description,
+                factory,
+            },
+        );
+    }
+    pub fn add_scenario(
+        &mut self,
+        name: &'static str,
+        description: &'static str,
+        factory: ScenarioFactory,
+    ) {
+        self.scenario.insert(
+            name,
+            Entry {
+                description,
+                factory,
+            },
+        );
+    }
+}
+
+/// Looks `name` up in one family; the error lists what is registered.
+pub fn lookup<'r, F>(
+    family: &'r BTreeMap<&'static str, Entry<F>>,
+    key: &str,
+    name: &str,
+) -> Result<&'r Entry<F>, InputError> {
+    family.get(name).ok_or_else(|| {
+        let known: Vec<&str> = family.keys().copied().collect();
+        InputError::at(
+            key,
+            format!("unknown plugin `{name}`; registered: {}", known.join(", ")),
+        )
+    })
+}

@@ -1,0 +1,273 @@
+//! The run loop: steps to each output time, writes the outputs, and on failure leaves a
+//! readable last frame and a summary that says what went wrong.
+
+use std::path::Path;
+use std::time::Instant;
+
+use crate::broadphase::CellGrid;
+use crate::output::{
+    PvdCollection, SeriesWriter, SolverStatistics, Summary, grains_vtu, walls_vtu,
+};
+use crate::plugin::Observation;
+use crate::setup::Simulation;
+use crate::step::{StepWorkspace, step};
+use crate::{RunError, Vec2};
+
+/// Where the run is, for a progress display.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    pub time: f64,
+    pub end_time: f64,
+    pub steps: u64,
+}
+
+/// Sums over one output interval.
+#[derive(Default)]
+struct Interval {
+    duration: f64,
+    steps: u64,
+    wall_impulse: Vec<Vec2>,
+    contacts: usize,
+    iterations: f64,
+    residual: f64,
+}
+
+struct Outputs {
+    series: SeriesWriter,
+    grains_pvd: Option<PvdCollection>,
+    walls_pvd: Option<PvdCollection>,
+    grid: CellGrid,
+    pairs: Vec<(u32, u32)>,
+    last_row: Vec<(String, Observation)>,
+    names: Vec<String>,
+}
+
+/// Column names of `series.csv` for this simulation.
+pub fn column_names(sim: &Simulation) -> Vec<String> {
+    let mut names: Vec<String> = [
+        "t",
+        "steps",
+        "dt",
+        "kinetic_energy",
+        "grains",
+        "grains_lost",
+        "max_penetration",
+        "contacts",
+        "iterations",
+        "residual",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    for wall in &sim.state.walls {
+        names.push(format!("wall.{}.fx", wall.name));
+        names.push(format!("wall.{}.fy", wall.name));
+    }
+    names.extend(sim.scenario.observable_names());
+    if let Some(fluid) = &sim.fluid {
+        names.extend(fluid.observable_names());
+    }
+    names
+}
+
+/// Runs `sim` to its end time, writing into `out_dir` (created if needed).
+pub fn run(
+    sim: &mut Simulation,
+    out_dir: &Path,
+    case_file: &Path,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Summary, RunError> {
+    let started = Instant::now();
+    std::fs::create_dir_all(out_dir).map_err(|e| RunError::io(out_dir, e))?;
+    let names = column_names(sim);
+    let mut outputs = Outputs {
+        series: SeriesWriter::create(&out_dir.join("series.csv"), &names)?,
+        grains_pvd: sim
+            .settings
+            .vtk
+            .then(|| PvdCollection::new(out_dir.join("grains.pvd"))),
+        walls_pvd: (sim.settings.vtk && !sim.state.walls.is_empty())
+            .then(|| PvdCollection::new(out_dir.join("walls.pvd"))),
+        grid: CellGrid::default(),
+        pairs: Vec::new(),
+        last_row: Vec::new(),
+        names,
+    };
+    let mut ws = StepWorkspace::default();
+    ws.report
+        .reset(sim.state.grains.len(), sim.state.walls.len());
+    let mut stats = SolverStatistics::default();
+    let mut interval = Interval::default();
+    let result = run_loop(
+        sim,
+        &mut ws,
+        &mut outputs,
+        &mut interval,
+        &mut stats,
+        progress,
+    );
+    if result.is_err() {
+        // The state is the last accepted one: write it so the failure can be inspected.
+        let _ = write_frame(sim, &mut ws, &mut outputs, &mut interval);
+    }
+    stats.retried_steps = ws.retries;
+    if sim.state.steps > 0 {
+        stats.mean_contacts /= sim.state.steps as f64;
+        stats.mean_iterations /= sim.state.steps as f64;
+    }
+    let summary = Summary {
+        case: sim.settings.name.clone(),
+        case_file: case_file.display().to_string(),
+        plugins: sim.plugins.clone(),
+        status: if result.is_ok() {
+            "completed"
+        } else {
+            "failed"
+        }
+        .into(),
+        error: result.as_ref().err().map(|e| e.to_string()),
+        steps: sim.state.steps,
+        simulated_time: sim.state.time,
+        wall_time: started.elapsed().as_secs_f64(),
+        stage_time: ws.times.clone(),
+        grains: sim.state.grains.len(),
+        grains_lost: sim.state.grains.lost.iter().filter(|l| **l).count(),
+        solver: stats,
+        final_observables: outputs
+            .last_row
+            .iter()
+            .filter_map(|(name, v)| match v {
+                Observation::Number(x) => Some((name.clone(), *x)),
+                Observation::Text(_) => None,
+            })
+            .collect(),
+    };
+    summary.write(&out_dir.join("summary.json"))?;
+    result.map(|()| summary)
+}
+
+fn run_loop(
+    sim: &mut Simulation,
+    ws: &mut StepWorkspace,
+    outputs: &mut Outputs,
+    interval: &mut Interval,
+    stats: &mut SolverStatistics,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<(), RunError> {
+    let settings = sim.settings.clone();
+    write_frame(sim, ws, outputs, interval)?;
+    let frames = (settings.end_time / settings.output_every - 1e-9).ceil() as u64;
+    for frame in 1..=frames {
+        let target = (frame as f64 * settings.output_every).min(settings.end_time);
+        while sim.state.time < target {
+            let remaining = target - sim.state.time;
+            // Split the approach to an output time evenly rather than end on a sliver.
+            let limit = if remaining <= settings.dt_max {
+                remaining
+            } else if remaining < 2.0 * settings.dt_max {
+                0.5 * remaining
+            } else {
+                settings.dt_max
+            };
+            let dt = step(sim, ws, limit)?;
+            if dt == remaining {
+                sim.state.time = target;
+            }
+            accumulate(interval, stats, ws, dt);
+        }
+        write_frame(sim, ws, outputs, interval)?;
+        progress(Progress {
+            time: sim.state.time,
+            end_time: settings.end_time,
+            steps: sim.state.steps,
+        });
+    }
+    Ok(())
+}
+
+fn accumulate(interval: &mut Interval, stats: &mut SolverStatistics, ws: &StepWorkspace, dt: f64) {
+    let report = &ws.report;
+    interval.duration += dt;
+    interval.steps += 1;
+    if interval.wall_impulse.len() != report.wall_impulse.len() {
+        interval
+            .wall_impulse
+            .resize(report.wall_impulse.len(), Vec2::zeros());
+    }
+    for (sum, impulse) in interval.wall_impulse.iter_mut().zip(&report.wall_impulse) {
+        *sum += impulse;
+    }
+    interval.contacts += report.contacts;
+    interval.iterations += report.iterations;
+    interval.residual = interval.residual.max(report.residual);
+    stats.mean_contacts += report.contacts as f64;
+    stats.max_contacts = stats.max_contacts.max(report.contacts);
+    stats.mean_iterations += report.iterations;
+    stats.max_iterations = stats.max_iterations.max(report.iterations);
+    stats.contact_updates += report.updates;
+    stats.max_residual = stats.max_residual.max(report.residual);
+    stats.tolerance = report.tolerance;
+}
+
+fn write_frame(
+    sim: &mut Simulation,
+    ws: &mut StepWorkspace,
+    outputs: &mut Outputs,
+    interval: &mut Interval,
+) -> Result<(), RunError> {
+    let clock = Instant::now();
+    let state = &sim.state;
+    let per_step = |sum: f64| {
+        if interval.steps > 0 {
+            sum / interval.steps as f64
+        } else {
+            0.0
+        }
+    };
+    let lost = state.grains.lost.iter().filter(|l| **l).count();
+    let mut values: Vec<Observation> = [
+        state.time,
+        state.steps as f64,
+        if interval.steps > 0 {
+            interval.duration / interval.steps as f64
+        } else {
+            0.0
+        },
+        state.grains.kinetic_energy(),
+        (state.grains.len() - lost) as f64,
+        lost as f64,
+        crate::observe::max_penetration(state, &mut outputs.grid, &mut outputs.pairs),
+        per_step(interval.contacts as f64),
+        per_step(interval.iterations),
+        interval.residual,
+    ]
+    .into_iter()
+    .map(Observation::Number)
+    .collect();
+    for k in 0..state.walls.len() {
+        let force = match interval.wall_impulse.get(k) {
+            Some(impulse) if interval.duration > 0.0 => impulse / interval.duration,
+            _ => Vec2::zeros(),
+        };
+        values.push(Observation::Number(force.x));
+        values.push(Observation::Number(force.y));
+    }
+    sim.scenario.observe(state, &mut values);
+    if let Some(fluid) = sim.fluid.as_mut() {
+        fluid.observe(state, &mut values);
+    }
+    outputs.series.row(&values)?;
+    if let Some(pvd) = outputs.grains_pvd.as_mut() {
+        pvd.add(
+            state.time,
+            &grains_vtu(&state.grains, &ws.report.contacts_per_grain),
+        )?;
+    }
+    if let Some(pvd) = outputs.walls_pvd.as_mut() {
+        pvd.add(state.time, &walls_vtu(&state.walls))?;
+    }
+    outputs.last_row = outputs.names.iter().cloned().zip(values).collect();
+    *interval = Interval::default();
+    ws.times.output += clock.elapsed().as_secs_f64();
+    Ok(())
+}

@@ -1,0 +1,375 @@
+//! From a case file to a ready state and plugins. Every check on the input happens here,
+//! before anything is written.
+
+use crate::config::{CaseFile, CaseSource, WallEntry, WallKind};
+use crate::generate::generate;
+use crate::model::{CircleSide, GrainSpec, Grains, Materials, Wall, WallMotion, WallShape};
+use crate::plugin::{ContactSolver, FluidSolver, Scenario, SceneBuilder};
+use crate::registry::{ContactSetup, FluidSetup, NO_FLUID, Registry, lookup};
+use crate::state::{Domain, State};
+use crate::validate::validate_scene;
+use crate::{InputError, Vec2};
+
+/// A wall before its material is resolved.
+#[derive(Clone, Debug)]
+pub struct WallSpec {
+    pub name: String,
+    pub shape: WallShape,
+    pub material: String,
+    pub motion: WallMotion,
+}
+
+/// Where a grain came from, to name it in errors.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GrainOrigin {
+    Scenario,
+    Listed(usize),
+    Generated(usize),
+}
+
+impl GrainOrigin {
+    /// The key of the case file the grain comes from.
+    pub fn key(&self) -> String {
+        match self {
+            GrainOrigin::Scenario => "scenario".into(),
+            GrainOrigin::Listed(k) => format!("grains[{k}]"),
+            GrainOrigin::Generated(k) => format!("generate[{k}]"),
+        }
+    }
+}
+
+/// Run settings from `[case]`.
+#[derive(Clone, Debug)]
+pub struct RunSettings {
+    pub name: String,
+    pub end_time: f64,
+    pub dt_max: f64,
+    pub output_every: f64,
+    pub max_step_retries: u32,
+    pub vtk: bool,
+}
+
+/// Names of the chosen plugins, for the summary.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct PluginChoice {
+    pub contact: String,
+    pub fluid: String,
+    pub scenario: String,
+}
+
+pub struct Simulation {
+    pub state: State,
+    pub settings: RunSettings,
+    pub contact: Box<dyn ContactSolver>,
+    pub fluid: Option<Box<dyn FluidSolver>>,
+    pub scenario: Box<dyn Scenario>,
+    pub plugins: PluginChoice,
+}
+
+/// Removes the plugin-name key from a section; `default` when the section is absent.
+fn plugin_name(
+    table: &mut toml::Table,
+    section: &str,
+    key: &str,
+    default: Option<&str>,
+) -> Result<String, InputError> {
+    match table.remove(key) {
+        Some(toml::Value::String(name)) => Ok(name),
+        Some(other) => Err(InputError::at(
+            format!("{section}.{key}"),
+            format!(
+                "expected a plugin name (a string), got {}",
+                other.type_str()
+            ),
+        )),
+        None => default.map(str::to_owned).ok_or_else(|| {
+            InputError::at(
+                format!("{section}.{key}"),
+                "missing: name the plugin to use",
+            )
+        }),
+    }
+}
+
+fn positive(value: f64, key: &str) -> Result<f64, InputError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(InputError::at(
+            key,
+            format!("must be positive and finite, got {value}"),
+        ))
+    }
+}
+
+/// Reads, checks and assembles a case. Errors carry the file and the key's line.
+pub fn build(source: &CaseSource, registry: &Registry) -> Result<Simulation, InputError> {
+    let case = source.parse()?;
+    assemble(case, registry).map_err(|e| source.locate_error(e))
+}
+
+fn assemble(case: CaseFile, registry: &Registry) -> Result<Simulation, InputError> {
+    let section = &case.case;
+    let settings = RunSettings {
+        name: section.name.clone(),
+        end_time: positive(section.end_time, "case.end_time")?,
+        dt_max: positive(section.dt_max, "case.dt_max")?,
+        output_every: positive(section.output_every, "case.output_every")?,
+        max_step_retries: section.max_step_retries,
+        vtk: section.vtk,
+    };
+    let mut scenario_table = case.scenario.clone().unwrap_or_default();
+    let scenario_name = plugin_name(&mut scenario_table, "scenario", "kind", Some("scene"))?;
+    let entry = lookup(&registry.scenario, "scenario.kind", &scenario_name)?;
+    let mut scenario = (entry.factory)(&scenario_table)?;
+    let case_gravity = Vec2::from(section.gravity);
+    let mut scene = SceneBuilder::default();
+    scenario.build(case_gravity, &mut scene)?;
+
+    let mut walls = std::mem::take(&mut scene.walls);
+    for (k, w) in case.walls.iter().enumerate() {
+        walls.push(wall_spec(w, &format!("walls[{k}]"))?);
+    }
+    let mut grain_specs: Vec<(GrainSpec, GrainOrigin)> = std::mem::take(&mut scene.grains)
+        .into_iter()
+        .map(|g| (g, GrainOrigin::Scenario))
+        .collect();
+    for (k, g) in case.grains.iter().enumerate() {
+        let spec = GrainSpec {
+            position: Vec2::from(g.position),
+            velocity: Vec2::from(g.velocity),
+            omega: g.omega,
+            radius: g.radius,
+            density: g.density,
+            material: g.material.clone(),
+            fixed: g.fixed,
+        };
+        grain_specs.push((spec, GrainOrigin::Listed(k)));
+    }
+    for (k, entry) in case.generate.iter().enumerate() {
+        for g in generate(entry, &format!("generate[{k}]"))? {
+            grain_specs.push((g, GrainOrigin::Generated(k)));
+        }
+    }
+    let domain = match section.domain {
+        Some(d) => Domain {
+            min: Vec2::from(d.min),
+            max: Vec2::from(d.max),
+        },
+        None => scene.domain.ok_or_else(|| {
+            InputError::at(
+                "case.domain",
+                "missing: give { min = [x, y], max = [x, y] }",
+            )
+        })?,
+    };
+    if !(domain.min.x < domain.max.x && domain.min.y < domain.max.y) {
+        return Err(InputError::at(
+            "case.domain",
+            "needs min < max in both directions",
+        ));
+    }
+    let gravity = scene.gravity.unwrap_or(case_gravity);
+    let mut materials = Materials::default();
+    for (a, b, mu) in &scene.friction {
+        materials.set_friction(a, b, *mu);
+    }
+    for (pair, mu) in &case.friction {
+        let key = format!("friction.\"{pair}\"");
+        let (a, b) = pair
+            .split_once('/')
+            .ok_or_else(|| InputError::at(&key, "a pair is written \"material/material\""))?;
+        if !(*mu >= 0.0 && mu.is_finite()) {
+            return Err(InputError::at(
+                &key,
+                format!("μ must be non-negative, got {mu}"),
+            ));
+        }
+        materials.set_friction(a.trim(), b.trim(), *mu);
+    }
+    validate_scene(&grain_specs, &walls, &domain)?;
+    let mut grains = Grains::default();
+    for (spec, _) in &grain_specs {
+        let material = materials.intern(&spec.material);
+        grains.push(spec, material, section.inertia);
+    }
+    let walls: Vec<Wall> = walls
+        .into_iter()
+        .map(|w| Wall {
+            material: materials.intern(&w.material),
+            name: w.name,
+            shape: w.shape,
+            motion: w.motion,
+        })
+        .collect();
+    check_friction_pairs(&grains, &walls, &materials)?;
+    let min_radius = grains.min_radius().unwrap_or(1.0);
+    let alert_distance = match section.alert_distance {
+        Some(a) => positive(a, "case.alert_distance")?,
+        None => min_radius,
+    };
+    let state = State {
+        time: 0.0,
+        steps: 0,
+        grains,
+        walls,
+        materials,
+        gravity,
+        domain,
+        inertia: section.inertia,
+        alert_distance,
+    };
+
+    let mut contact_table = case.contact.clone().unwrap_or_default();
+    let contact_name = plugin_name(&mut contact_table, "contact", "solver", Some("nscd"))?;
+    let contact_entry = lookup(&registry.contact, "contact.solver", &contact_name)?;
+    let contact = (contact_entry.factory)(&ContactSetup {
+        params: &contact_table,
+        min_radius,
+    })?;
+    let (fluid, fluid_name) = build_fluid(&case, &state, registry)?;
+    Ok(Simulation {
+        state,
+        settings,
+        contact,
+        fluid,
+        scenario,
+        plugins: PluginChoice {
+            contact: contact_name,
+            fluid: fluid_name,
+            scenario: scenario_name,
+        },
+    })
+}
+
+fn build_fluid(
+    case: &CaseFile,
+    state: &State,
+    registry: &Registry,
+) -> Result<(Option<Box<dyn FluidSolver>>, String), InputError> {
+    let mut fluid_table = case.fluid.clone().unwrap_or_default();
+    let fluid_name = plugin_name(&mut fluid_table, "fluid", "solver", Some(NO_FLUID))?;
+    if fluid_name == NO_FLUID {
+        if !fluid_table.is_empty() {
+            return Err(InputError::at(
+                "fluid",
+                "fluid.solver = \"none\" takes no other keys",
+            ));
+        }
+        if case.drag.is_some() {
+            return Err(InputError::at(
+                "drag",
+                "a drag law has no effect without a fluid (fluid.solver = \"none\")",
+            ));
+        }
+        return Ok((None, fluid_name));
+    }
+    let fluid_entry = lookup(&registry.fluid, "fluid.solver", &fluid_name)?;
+    let mut drag_table = case.drag.clone().unwrap_or_default();
+    let drag_name = plugin_name(&mut drag_table, "drag", "law", None)?;
+    let drag_entry = lookup(&registry.drag, "drag.law", &drag_name)?;
+    let drag = (drag_entry.factory)(&drag_table)?;
+    let fluid = (fluid_entry.factory)(FluidSetup {
+        params: &fluid_table,
+        state,
+        drag,
+    })?;
+    Ok((Some(fluid), fluid_name))
+}
+
+fn wall_spec(w: &WallEntry, key: &str) -> Result<WallSpec, InputError> {
+    let need = |v: Option<[f64; 2]>, field: &str| {
+        v.map(Vec2::from).ok_or_else(|| {
+            InputError::at(
+                format!("{key}.{field}"),
+                format!("missing for a {:?} wall", w.kind).to_lowercase(),
+            )
+        })
+    };
+    let forbid = |present: bool, field: &str| {
+        if present {
+            Err(InputError::at(
+                format!("{key}.{field}"),
+                format!("not a key of a {:?} wall", w.kind).to_lowercase(),
+            ))
+        } else {
+            Ok(())
+        }
+    };
+    let shape = match w.kind {
+        WallKind::Segment => {
+            forbid(w.centre.is_some(), "centre")?;
+            forbid(w.radius.is_some(), "radius")?;
+            forbid(w.side.is_some(), "side")?;
+            let (from, to) = (need(w.from, "from")?, need(w.to, "to")?);
+            if from == to {
+                return Err(InputError::at(
+                    format!("{key}.to"),
+                    "a segment needs from ≠ to",
+                ));
+            }
+            WallShape::Segment { from, to }
+        }
+        WallKind::Circle => {
+            forbid(w.from.is_some(), "from")?;
+            forbid(w.to.is_some(), "to")?;
+            let centre = need(w.centre, "centre")?;
+            let radius = w.radius.ok_or_else(|| {
+                InputError::at(format!("{key}.radius"), "missing for a circle wall")
+            })?;
+            positive(radius, &format!("{key}.radius"))?;
+            let side = w.side.unwrap_or(CircleSide::Inside);
+            WallShape::Circle {
+                centre,
+                radius,
+                side,
+            }
+        }
+    };
+    let pivot = match (w.pivot, shape) {
+        (Some(p), _) => Vec2::from(p),
+        (None, WallShape::Circle { centre, .. }) => centre,
+        (None, WallShape::Segment { from, to }) => 0.5 * (from + to),
+    };
+    Ok(WallSpec {
+        name: w.name.clone(),
+        shape,
+        material: w.material.clone(),
+        motion: WallMotion {
+            velocity: w.velocity.map(Vec2::from).unwrap_or_else(Vec2::zeros),
+            angular_velocity: w.angular_velocity.unwrap_or(0.0),
+            pivot,
+        },
+    })
+}
+
+/// Every material pair that can meet must have a friction coefficient.
+fn check_friction_pairs(
+    grains: &Grains,
+    walls: &[Wall],
+    materials: &Materials,
+) -> Result<(), InputError> {
+    let mut grain_materials: Vec<u16> = grains.material.clone();
+    grain_materials.sort_unstable();
+    grain_materials.dedup();
+    let wall_materials = walls.iter().map(|w| w.material);
+    for &a in &grain_materials {
+        for b in grain_materials
+            .iter()
+            .copied()
+            .chain(wall_materials.clone())
+        {
+            if !materials.has_friction(a, b) {
+                return Err(InputError::at(
+                    "friction",
+                    format!(
+                        "no friction coefficient for the pair \"{}/{}\"; add it to [friction]",
+                        materials.name(a),
+                        materials.name(b)
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}

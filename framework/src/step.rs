@@ -1,0 +1,239 @@
+//! The coupled step as an explicit sequence of stages (DESIGN.md, "The coupled step").
+//! Each stage takes the state explicitly; a step whose contact solve fails or whose
+//! grains would move farther than the alert distance allows is rolled back and retried.
+
+use std::time::{Duration, Instant};
+
+use crate::plugin::{ContactProblem, ContactReport, FluidCoupling};
+use crate::setup::Simulation;
+use crate::state::State;
+use crate::{RunError, Vec2};
+
+/// Seconds spent in each stage over a run.
+#[derive(Clone, Debug, Default, serde::Serialize)]
+pub struct StageTimes {
+    pub scenario: f64,
+    pub fluid: f64,
+    pub free_velocity: f64,
+    pub contact: f64,
+    pub integrate: f64,
+    pub output: f64,
+}
+
+/// Buffers reused by every step.
+#[derive(Default)]
+pub struct StepWorkspace {
+    saved_velocity: Vec<Vec2>,
+    saved_omega: Vec<f64>,
+    pub report: ContactReport,
+    coupling: FluidCoupling,
+    pub times: StageTimes,
+    /// Steps retried with a smaller dt.
+    pub retries: u64,
+}
+
+/// Why a step attempt was rejected.
+enum Rejection {
+    NotConverged,
+    TooFast { max_speed: f64 },
+}
+
+fn lap(clock: &mut Instant) -> f64 {
+    let now = Instant::now();
+    let seconds = (now - *clock).as_secs_f64();
+    *clock = now;
+    seconds
+}
+
+/// Largest dt for which no grain moves more than half the alert distance, estimated
+/// from the speeds at the start of the step plus what gravity adds over `dt_max`.
+pub fn stable_dt(state: &State, dt_max: f64) -> f64 {
+    let gravity_gain = state.gravity.norm() * dt_max;
+    let grain_speed = (0..state.grains.len())
+        .filter(|&i| state.grains.inv_mass[i] > 0.0)
+        .map(|i| state.grains.velocity[i].norm())
+        .fold(0.0, f64::max)
+        + gravity_gain;
+    let wall_speed = state
+        .walls
+        .iter()
+        .map(|w| w.geometry_speed())
+        .fold(0.0, f64::max);
+    let speed = grain_speed.max(wall_speed);
+    if speed > 0.0 {
+        dt_max.min(0.5 * state.alert_distance / speed)
+    } else {
+        dt_max
+    }
+}
+
+/// Advances `sim` by one accepted step of at most `dt_limit`; returns the dt taken.
+pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, dt_limit: f64) -> Result<f64, RunError> {
+    let mut clock = Instant::now();
+    sim.scenario.act(&mut sim.state, dt_limit);
+    ws.times.scenario += lap(&mut clock);
+    let mut dt = stable_dt(&sim.state, dt_limit);
+    let mut retries = 0;
+    loop {
+        match attempt(sim, ws, dt, &mut clock)? {
+            Ok(()) => break,
+            Err(rejection) if retries < sim.settings.max_step_retries => {
+                retries += 1;
+                ws.retries += 1;
+                dt = match rejection {
+                    Rejection::NotConverged => 0.5 * dt,
+                    Rejection::TooFast { max_speed } => (0.5 * dt)
+                        .max(0.45 * sim.state.alert_distance / max_speed)
+                        .min(0.9 * dt),
+                };
+            }
+            Err(Rejection::NotConverged) => {
+                return Err(RunError::NotConverged {
+                    time: sim.state.time,
+                    step: sim.state.steps,
+                    retries,
+                    dt,
+                    residual: ws.report.residual,
+                    tolerance: ws.report.tolerance,
+                });
+            }
+            Err(Rejection::TooFast { max_speed }) => {
+                return Err(RunError::Stage {
+                    stage: "time step",
+                    message: format!(
+                        "a grain reaches {max_speed:.3e} m/s: even after {retries} retries it would move more than half the alert distance ({:.3e} m) in one step at t = {:.6e} s",
+                        sim.state.alert_distance, sim.state.time
+                    ),
+                });
+            }
+        }
+    }
+    integrate(&mut sim.state, dt)?;
+    ws.times.integrate += lap(&mut clock);
+    sim.scenario.after_step(&sim.state, &ws.report, dt);
+    ws.times.scenario += lap(&mut clock);
+    Ok(dt)
+}
+
+fn attempt(
+    sim: &mut Simulation,
+    ws: &mut StepWorkspace,
+    dt: f64,
+    clock: &mut Instant,
+) -> Result<Result<(), Rejection>, RunError> {
+    let state = &mut sim.state;
+    ws.saved_velocity.clone_from(&state.grains.velocity);
+    ws.saved_omega.clone_from(&state.grains.omega);
+    if let Some(fluid) = sim.fluid.as_mut() {
+        fluid.advance(state, dt, &mut ws.coupling)?;
+    }
+    ws.times.fluid += lap(clock);
+    free_velocity(state, dt, sim.fluid.is_some().then_some(&ws.coupling));
+    ws.times.free_velocity += lap(clock);
+    sim.contact.solve(
+        ContactProblem {
+            grains: &mut state.grains,
+            walls: &state.walls,
+            materials: &state.materials,
+            dt,
+            alert_distance: state.alert_distance,
+        },
+        &mut ws.report,
+    );
+    ws.times.contact += lap(clock);
+    let max_speed = state
+        .grains
+        .velocity
+        .iter()
+        .map(|v| v.norm())
+        .fold(0.0, f64::max);
+    let rejection = if !ws.report.converged {
+        Some(Rejection::NotConverged)
+    } else if max_speed * dt > 0.5 * state.alert_distance * (1.0 + 1e-9) {
+        Some(Rejection::TooFast { max_speed })
+    } else {
+        None
+    };
+    Ok(match rejection {
+        None => Ok(()),
+        Some(r) => {
+            state.grains.velocity.clone_from(&ws.saved_velocity);
+            state.grains.omega.clone_from(&ws.saved_omega);
+            sim.contact.reject_step();
+            Err(r)
+        }
+    })
+}
+
+/// v* = v + dt (g + F/m), with the drag F = γ (u_f − v*) implicit in v*.
+fn free_velocity(state: &mut State, dt: f64, coupling: Option<&FluidCoupling>) {
+    let g = state.gravity;
+    let grains = &mut state.grains;
+    match coupling {
+        None => {
+            for (v, inv_mass) in grains.velocity.iter_mut().zip(&grains.inv_mass) {
+                if *inv_mass > 0.0 {
+                    *v += dt * g;
+                }
+            }
+        }
+        Some(c) => {
+            for i in 0..grains.len() {
+                let inv_mass = grains.inv_mass[i];
+                if inv_mass > 0.0 {
+                    let gamma = c.drag_coefficient[i];
+                    let explicit = grains.velocity[i]
+                        + dt * (g + inv_mass * (c.force[i] + gamma * c.fluid_velocity[i]));
+                    grains.velocity[i] = explicit / (1.0 + dt * gamma * inv_mass);
+                }
+            }
+        }
+    }
+}
+
+/// Positions and walls advance; grains leaving the domain are counted lost.
+fn integrate(state: &mut State, dt: f64) -> Result<(), RunError> {
+    let grains = &mut state.grains;
+    for i in 0..grains.len() {
+        if grains.lost[i] {
+            continue;
+        }
+        let (v, w) = (grains.velocity[i], grains.omega[i]);
+        if !(v.x.is_finite() && v.y.is_finite() && w.is_finite()) {
+            return Err(RunError::NonFinite {
+                grain: i,
+                field: if w.is_finite() {
+                    "velocity"
+                } else {
+                    "angular velocity"
+                },
+                time: state.time,
+                step: state.steps,
+            });
+        }
+        grains.position[i] += dt * v;
+        grains.angle[i] += dt * w;
+        if !state.domain.contains(grains.position[i]) {
+            grains.mark_lost(i);
+        }
+    }
+    for wall in &mut state.walls {
+        wall.advance(dt);
+    }
+    state.time += dt;
+    state.steps += 1;
+    Ok(())
+}
+
+impl StageTimes {
+    pub fn total(&self) -> Duration {
+        Duration::from_secs_f64(
+            self.scenario
+                + self.fluid
+                + self.free_velocity
+                + self.contact
+                + self.integrate
+                + self.output,
+        )
+    }
+}

@@ -1,0 +1,54 @@
+//! The reference NSCD contact solver: rigid, perfectly inelastic, Coulomb-frictional
+//! contacts solved by worklist Gauss–Seidel on the impulses (seed, Algorithm 1).
+
+mod contacts;
+mod params;
+mod solver;
+mod warm;
+
+use sablier_framework::config::plugin_params;
+use sablier_framework::registry::ContactSetup;
+use sablier_framework::{ContactSolver, InputError, Registry};
+
+pub use params::{DEFAULT_TOLERANCE_FRACTION, NscdParams, NscdSettings};
+pub use solver::Nscd;
+
+/// Builds the solver from its `[contact]` section.
+pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputError> {
+    let params: NscdParams = plugin_params("contact", setup.params)?;
+    let tolerance = params
+        .tolerance
+        .unwrap_or(DEFAULT_TOLERANCE_FRACTION * setup.min_radius);
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return Err(InputError::at(
+            "contact.tolerance",
+            format!("must be a positive length (m), got {tolerance}"),
+        ));
+    }
+    if params.max_iterations == 0 {
+        return Err(InputError::at(
+            "contact.max_iterations",
+            "must be at least 1",
+        ));
+    }
+    if !(params.relaxation > 0.0 && params.relaxation <= 1.0) {
+        return Err(InputError::at(
+            "contact.relaxation",
+            format!("must be in (0, 1], got {}", params.relaxation),
+        ));
+    }
+    Ok(Box::new(Nscd::new(NscdSettings {
+        tolerance,
+        max_iterations: params.max_iterations,
+        relaxation: params.relaxation,
+        warm_start: params.warm_start,
+    })))
+}
+
+pub fn register(registry: &mut Registry) {
+    registry.add_contact(
+        "nscd",
+        "reference NSCD solver: worklist Gauss–Seidel on impulses, Coulomb friction",
+        build,
+    );
+}

@@ -1,0 +1,45 @@
+//! `[contact]` parameters of the NSCD solver.
+
+use serde::Deserialize;
+
+/// Parameters as written in the case file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NscdParams {
+    /// Convergence tolerance, a length (m), as MigFlow's: a contact is solved again while
+    /// its last update changed the relative displacement over the step by more than this.
+    /// Default: 1e-4 × the smallest grain radius.
+    #[serde(default)]
+    pub tolerance: Option<f64>,
+    /// Iteration cap, in equivalent sweeps over all contacts. Default: 2000.
+    #[serde(default = "default_max_iterations")]
+    pub max_iterations: u32,
+    /// Relaxation ω ∈ (0, 1] of the tangential impulse update, p_t ← p_t + ω (p̂_t − p_t).
+    /// Default: 1 (none).
+    #[serde(default = "default_relaxation")]
+    pub relaxation: f64,
+    /// Start each solve from the previous step's impulses, scaled by the dt ratio.
+    /// Default: false.
+    #[serde(default)]
+    pub warm_start: bool,
+}
+
+fn default_max_iterations() -> u32 {
+    2000
+}
+
+fn default_relaxation() -> f64 {
+    1.0
+}
+
+/// Parameters resolved against the scene.
+#[derive(Clone, Copy, Debug)]
+pub struct NscdSettings {
+    pub tolerance: f64,
+    pub max_iterations: u32,
+    pub relaxation: f64,
+    pub warm_start: bool,
+}
+
+/// Default tolerance as a fraction of the smallest radius.
+pub const DEFAULT_TOLERANCE_FRACTION: f64 = 1e-4;

@@ -1,0 +1,130 @@
+//! One grain on a plane inclined at θ (ORACLES.md §1, seed Table 1). The plane lies
+//! along x and gravity is tilted by θ, g = |g| (sin θ, −cos θ), so that the slope
+//! coordinate is x exactly and no rotation of coordinates enters the comparison.
+
+use serde::Deserialize;
+
+use sablier_framework::config::plugin_params;
+use sablier_framework::model::{GrainSpec, WallMotion, WallShape};
+use sablier_framework::{
+    Domain, InputError, Observation, Scenario, SceneBuilder, State, Vec2, WallSpec,
+};
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InclinedPlaneParams {
+    /// Inclination θ in degrees. Default: 25 (seed Table 1).
+    #[serde(default = "default_angle")]
+    pub angle_degrees: f64,
+    /// Coulomb μ between grain and plane. Default: 0.5.
+    #[serde(default = "default_mu")]
+    pub mu: f64,
+    /// Grain radius (m). Default: 0.01.
+    #[serde(default = "default_radius")]
+    pub radius: f64,
+    /// Grain density (kg/m³). Default: 2500.
+    #[serde(default = "default_density")]
+    pub density: f64,
+    /// Initial speed along the slope (m/s). Default: 0.
+    #[serde(default)]
+    pub velocity: f64,
+    /// Initial angular velocity (rad/s, counter-clockwise). Default: 0.
+    #[serde(default)]
+    pub omega: f64,
+    /// Length of the plane (m). Default: 2000.
+    #[serde(default = "default_length")]
+    pub length: f64,
+}
+
+fn default_angle() -> f64 {
+    25.0
+}
+fn default_mu() -> f64 {
+    0.5
+}
+fn default_radius() -> f64 {
+    0.01
+}
+fn default_density() -> f64 {
+    2500.0
+}
+fn default_length() -> f64 {
+    2000.0
+}
+
+pub struct InclinedPlane {
+    params: InclinedPlaneParams,
+}
+
+pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
+    let params: InclinedPlaneParams = plugin_params("scenario", table)?;
+    if !(params.angle_degrees >= 0.0 && params.angle_degrees < 90.0) {
+        return Err(InputError::at(
+            "scenario.angle_degrees",
+            format!("must be in [0, 90), got {}", params.angle_degrees),
+        ));
+    }
+    if !(params.mu >= 0.0 && params.mu.is_finite()) {
+        return Err(InputError::at(
+            "scenario.mu",
+            format!("must be non-negative, got {}", params.mu),
+        ));
+    }
+    if params.length.is_nan() || params.length <= 0.0 {
+        return Err(InputError::at("scenario.length", "must be positive"));
+    }
+    Ok(Box::new(InclinedPlane { params }))
+}
+
+impl Scenario for InclinedPlane {
+    fn build(&mut self, case_gravity: Vec2, scene: &mut SceneBuilder) -> Result<(), InputError> {
+        let p = &self.params;
+        let theta = p.angle_degrees.to_radians();
+        scene.gravity = Some(case_gravity.norm() * Vec2::new(theta.sin(), -theta.cos()));
+        scene.walls.push(WallSpec {
+            name: "plane".into(),
+            shape: WallShape::Segment {
+                from: Vec2::new(-1.0, 0.0),
+                to: Vec2::new(p.length, 0.0),
+            },
+            material: "plane".into(),
+            motion: WallMotion {
+                velocity: Vec2::zeros(),
+                angular_velocity: 0.0,
+                pivot: Vec2::zeros(),
+            },
+        });
+        scene.grains.push(GrainSpec {
+            position: Vec2::new(0.0, p.radius),
+            velocity: Vec2::new(p.velocity, 0.0),
+            omega: p.omega,
+            radius: p.radius,
+            density: p.density,
+            material: "grain".into(),
+            fixed: false,
+        });
+        scene.friction.push(("grain".into(), "plane".into(), p.mu));
+        scene.friction.push(("grain".into(), "grain".into(), p.mu));
+        scene.domain = Some(Domain {
+            min: Vec2::new(-2.0, -1.0),
+            max: Vec2::new(p.length + 1.0, 1.0 + 100.0 * p.radius),
+        });
+        Ok(())
+    }
+
+    fn observable_names(&self) -> Vec<String> {
+        ["x", "v_slope", "omega_r", "slip"]
+            .map(String::from)
+            .to_vec()
+    }
+
+    /// `omega_r` = −ω r, positive for rolling towards +x, so rolling means omega_r = v_slope.
+    fn observe(&mut self, state: &State, values: &mut Vec<Observation>) {
+        let g = &state.grains;
+        let v_slope = g.velocity[0].x;
+        let omega_r = -g.omega[0] * g.radius[0];
+        values.extend(
+            [g.position[0].x, v_slope, omega_r, v_slope - omega_r].map(Observation::Number),
+        );
+    }
+}

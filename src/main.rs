@@ -1,0 +1,166 @@
+//! `sablier`: run, check and list the plugins of immersed granular flow cases.
+
+mod progress;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+use sablier::{builtin_registry, load_case};
+
+/// Exit code of bad input: the case cannot run as written.
+const EXIT_INPUT: u8 = 2;
+/// Exit code of a run that stopped midway.
+const EXIT_RUN: u8 = 1;
+
+#[derive(Parser)]
+#[command(
+    name = "sablier",
+    version,
+    about = "Immersed granular flows: NSCD grains, volume-averaged Navier–Stokes, plugins chosen in TOML"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Run a case and write summary.json, series.csv and ParaView files.
+    Run {
+        case: PathBuf,
+        /// Output folder. Default: out/<case file name>.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a case value, e.g. --set contact.tolerance=1e-6 (repeatable).
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+        /// Print nothing but errors.
+        #[arg(long, short)]
+        quiet: bool,
+    },
+    /// Check a case without running it.
+    Check {
+        case: PathBuf,
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+    },
+    /// List the registered plugins.
+    Plugins,
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match cli.command {
+        Command::Run {
+            case,
+            out,
+            overrides,
+            quiet,
+        } => {
+            let (_, mut sim) = match load_case(&case, &overrides) {
+                Ok(loaded) => loaded,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(EXIT_INPUT);
+                }
+            };
+            let out = out
+                .unwrap_or_else(|| PathBuf::from("out").join(case.file_stem().unwrap_or_default()));
+            let mut display = progress::Display::new(quiet, sim.settings.end_time);
+            let result =
+                sablier_framework::run::run(&mut sim, &out, &case, &mut |p| display.update(p));
+            display.finish();
+            match result {
+                Ok(summary) => {
+                    if !quiet {
+                        println!(
+                            "{}: {} steps to t = {} s in {:.2} s; {} grains, {} lost; output in {}",
+                            summary.case,
+                            summary.steps,
+                            summary.simulated_time,
+                            summary.wall_time,
+                            summary.grains,
+                            summary.grains_lost,
+                            out.display()
+                        );
+                    }
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!(
+                        "error: run stopped: {e}\n(last state and summary written to {})",
+                        out.display()
+                    );
+                    ExitCode::from(EXIT_RUN)
+                }
+            }
+        }
+        Command::Check { case, overrides } => match load_case(&case, &overrides) {
+            Ok((_, sim)) => {
+                println!(
+                    "{}: ok — {} grains, {} walls; contact `{}`, fluid `{}`, scenario `{}`",
+                    case.display(),
+                    sim.state.grains.len(),
+                    sim.state.walls.len(),
+                    sim.plugins.contact,
+                    sim.plugins.fluid,
+                    sim.plugins.scenario
+                );
+                ExitCode::SUCCESS
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                ExitCode::from(EXIT_INPUT)
+            }
+        },
+        Command::Plugins => {
+            let registry = builtin_registry();
+            let families: [(&str, Vec<(&str, &str)>); 4] = [
+                (
+                    "contact.solver",
+                    registry
+                        .contact
+                        .iter()
+                        .map(|(n, e)| (*n, e.description))
+                        .collect(),
+                ),
+                ("fluid.solver", {
+                    let mut v = vec![(
+                        sablier_framework::registry::NO_FLUID,
+                        "no fluid: a dry scene builds no mesh and no porosity",
+                    )];
+                    v.extend(registry.fluid.iter().map(|(n, e)| (*n, e.description)));
+                    v
+                }),
+                (
+                    "drag.law",
+                    registry
+                        .drag
+                        .iter()
+                        .map(|(n, e)| (*n, e.description))
+                        .collect(),
+                ),
+                (
+                    "scenario.kind",
+                    registry
+                        .scenario
+                        .iter()
+                        .map(|(n, e)| (*n, e.description))
+                        .collect(),
+                ),
+            ];
+            for (family, entries) in families {
+                println!("{family}:");
+                if entries.is_empty() {
+                    println!("  (none registered)");
+                }
+                for (name, description) in entries {
+                    println!("  {name:<16} {description}");
+                }
+            }
+            ExitCode::SUCCESS
+        }
+    }
+}
