@@ -13,7 +13,9 @@ const OVERLAP_TOLERANCE: f64 = 1e-9;
 
 fn describe(index: usize, origin: &GrainOrigin) -> String {
     match origin {
-        GrainOrigin::Listed(_) => format!("grain {index}"),
+        // Grains from the scenario come first, so the k-th listed grain may be grain i > k.
+        GrainOrigin::Listed(k) if *k == index => format!("grain {index}"),
+        GrainOrigin::Listed(k) => format!("grain {index} (grains[{k}])"),
         GrainOrigin::Generated(_) => format!("grain {index} (generated)"),
         GrainOrigin::Scenario => format!("grain {index} (from the scenario)"),
     }

@@ -1,5 +1,6 @@
 //! Reading a case file: text, overrides, parse, and the location of errors.
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
@@ -24,7 +25,11 @@ impl CaseSource {
     }
 
     pub fn from_text(path: &Path, text: &str, overrides: &[Override]) -> Result<Self, InputError> {
-        let text = overrides::apply(text, overrides).map_err(|e| e.in_file(path))?;
+        // An override that cannot be applied points at the line of the value it meets.
+        let text = overrides::apply(text, overrides).map_err(|e| {
+            let line = e.key.as_deref().and_then(|k| locate(text, k));
+            e.in_file(path).on_line(line)
+        })?;
         Ok(CaseSource {
             path: path.to_owned(),
             text,
@@ -35,16 +40,31 @@ impl CaseSource {
     /// Parses the framework's sections; unknown keys and wrong types are errors.
     pub fn parse(&self) -> Result<CaseFile, InputError> {
         toml::from_str(&self.text).map_err(|e| {
-            let line = e.span().map(|span| line_of_offset(&self.text, span.start));
-            let key = field_in_message(e.message())
-                .map(
-                    |field| match line.and_then(|l| section_at_line(&self.text, l)) {
-                        Some(section) => format!("{section}.{field}"),
-                        None => field,
-                    },
-                )
-                .or_else(|| line.and_then(|l| key_at_line(&self.text, l)));
-            self.error(key, e.message().trim().to_owned()).on_line(line)
+            let message = e.message().trim().to_owned();
+            let field = field_in_message(&message);
+            let Some(span) = e.span() else {
+                return self.error(field, message);
+            };
+            let line = line_of_offset(&self.text, span.start);
+            let key = match key_path_at(&self.text, &span) {
+                // The span is the key itself (unknown, duplicate) or the table that lacks
+                // a field (missing): the field ends the path either way.
+                Some(mut path) => {
+                    if let Some(field) = field
+                        && path.last() != Some(&Part::Key(field.clone()))
+                    {
+                        path.push(Part::Key(field));
+                    }
+                    (!path.is_empty()).then(|| render(&path))
+                }
+                // Not even TOML: the key written on that line.
+                None => key_at_line(&self.text, line),
+            };
+            // An empty span is the whole document (a missing top-level table).
+            let line = (!span.is_empty()).then_some(line);
+            let mut error = self.error(key, message);
+            error.line = line.or(error.line);
+            error
         })
     }
 
@@ -53,7 +73,7 @@ impl CaseSource {
         let line = key.as_deref().and_then(|k| locate(&self.text, k));
         let from_override = key
             .as_deref()
-            .is_some_and(|k| self.overrides.iter().any(|o| o.path == k));
+            .is_some_and(|k| self.overrides.iter().any(|o| overrides_key(&o.path, k)));
         let mut message = message.into();
         if from_override {
             message.push_str(" (value given by --set)");
@@ -71,6 +91,12 @@ impl CaseSource {
         let line = error.key.as_deref().and_then(|k| locate(&self.text, k));
         error.in_file(&self.path).on_line(line)
     }
+}
+
+/// Whether the override of `path` set `key`: the same key or one inside its value.
+fn overrides_key(path: &str, key: &str) -> bool {
+    key.strip_prefix(path)
+        .is_some_and(|rest| rest.is_empty() || rest.starts_with('.') || rest.starts_with('['))
 }
 
 /// Parses a plugin's parameters from its section, unknown keys rejected by `T`.
@@ -104,6 +130,124 @@ fn field_in_message(message: &str) -> Option<String> {
         }
     }
     None
+}
+
+/// One step of a key path: `grains[1].radius` is `grains`, `[1]`, `radius`.
+#[derive(Debug, Clone, PartialEq)]
+enum Part {
+    Key(String),
+    Index(usize),
+}
+
+/// A key path as the user writes it: `grains[1].radius`, `friction."glass/wall"`.
+fn render(path: &[Part]) -> String {
+    let mut out = String::new();
+    for part in path {
+        match part {
+            Part::Key(key) => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                let bare = !key.is_empty()
+                    && key
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+                if bare {
+                    out.push_str(key);
+                } else {
+                    out.push_str(&format!("{key:?}"));
+                }
+            }
+            Part::Index(index) => out.push_str(&format!("[{index}]")),
+        }
+    }
+    out
+}
+
+/// The key path of the tightest key or value of `text` that holds `span`: the key
+/// itself for an unknown key, the value for a wrong type, the table for a missing key
+/// (an empty path for the whole document). `None` when `text` is not TOML.
+fn key_path_at(text: &str, span: &Range<usize>) -> Option<Vec<Part>> {
+    let document = toml_edit::Document::parse(text).ok()?;
+    if span.is_empty() {
+        return Some(Vec::new());
+    }
+    let mut best: Option<(usize, Vec<Part>)> = None;
+    let mut path = Vec::new();
+    visit_item(document.as_item(), span, &mut path, &mut best);
+    Some(best.map(|(_, path)| path).unwrap_or_default())
+}
+
+type Best = Option<(usize, Vec<Part>)>;
+
+/// Keeps `path` if `candidate` holds `span` more tightly (or as tightly, deeper).
+fn consider(candidate: Option<Range<usize>>, span: &Range<usize>, path: &[Part], best: &mut Best) {
+    let Some(c) = candidate else { return };
+    if c.start <= span.start && span.end <= c.end {
+        let len = c.end - c.start;
+        let better = match best {
+            None => true,
+            Some((best_len, best_path)) => {
+                len < *best_len || (len == *best_len && path.len() > best_path.len())
+            }
+        };
+        if better {
+            *best = Some((len, path.to_vec()));
+        }
+    }
+}
+
+fn visit_item(item: &toml_edit::Item, span: &Range<usize>, path: &mut Vec<Part>, best: &mut Best) {
+    use toml_edit::Item;
+    match item {
+        Item::None => {}
+        Item::Value(value) => visit_value(value, span, path, best),
+        Item::Table(table) => visit_table(table, span, path, best),
+        Item::ArrayOfTables(array) => {
+            for (k, table) in array.iter().enumerate() {
+                path.push(Part::Index(k));
+                consider(table.span(), span, path, best);
+                visit_table(table, span, path, best);
+                path.pop();
+            }
+        }
+    }
+}
+
+fn visit_value(
+    value: &toml_edit::Value,
+    span: &Range<usize>,
+    path: &mut Vec<Part>,
+    best: &mut Best,
+) {
+    use toml_edit::Value;
+    match value {
+        Value::Array(array) => {
+            for (k, v) in array.iter().enumerate() {
+                path.push(Part::Index(k));
+                consider(v.span(), span, path, best);
+                visit_value(v, span, path, best);
+                path.pop();
+            }
+        }
+        Value::InlineTable(table) => visit_table(table, span, path, best),
+        _ => {}
+    }
+}
+
+fn visit_table(
+    table: &dyn toml_edit::TableLike,
+    span: &Range<usize>,
+    path: &mut Vec<Part>,
+    best: &mut Best,
+) {
+    for (name, item) in table.iter() {
+        path.push(Part::Key(name.to_owned()));
+        consider(table.key(name).and_then(|k| k.span()), span, path, best);
+        consider(item.span(), span, path, best);
+        visit_item(item, span, path, best);
+        path.pop();
+    }
 }
 
 fn line_of_offset(text: &str, offset: usize) -> usize {
@@ -181,7 +325,7 @@ pub fn locate(text: &str, key: &str) -> Option<usize> {
             }
             continue;
         }
-        let field_base = field.split('[').next().unwrap_or(field);
+        let field_base = field.split('[').next().unwrap_or(field).trim_matches('"');
         if in_section && assigned_key(l) == Some(field_base) {
             return Some(n + 1);
         }
@@ -202,6 +346,31 @@ mod tests {
         assert_eq!(locate(TEXT, "grains[0].density"), Some(4));
         assert_eq!(locate(TEXT, "contact.tolerance"), Some(9));
         assert_eq!(key_at_line(TEXT, 7).as_deref(), Some("grains[1].radius"));
+    }
+
+    #[test]
+    fn parse_errors_name_the_key_written_in_the_file() {
+        let case = "[case]\nname = \"x\"\nend_time = 1.0\ndt_max = 1.0\noutput_every = 1.0\n";
+        let error = |extra: &str| {
+            let text = format!("{case}{extra}");
+            let source = CaseSource::from_text(Path::new("c.toml"), &text, &[]).unwrap();
+            let e = source.parse().unwrap_err();
+            (e.key.unwrap_or_default(), e.line)
+        };
+        let domain = "domain = { min = [0.0, 0.0], mx = [1.0, 1.0] }\n";
+        assert_eq!(error(domain), ("case.domain.mx".into(), Some(6)));
+        let domain = "domain = { min = [0.0, 0.0], max = [1.0, \"a\"] }\n";
+        assert_eq!(error(domain), ("case.domain.max[1]".into(), Some(6)));
+        assert_eq!(error("[frictions]\n"), ("frictions".into(), Some(6)));
+        assert_eq!(error("[[foo]]\nx = 1\n"), ("foo".into(), Some(6)));
+        assert_eq!(error("[case.foo]\nx = 1\n"), ("case.foo".into(), Some(6)));
+        let friction = "[friction]\n\"a/b\" = \"x\"\n";
+        assert_eq!(error(friction), ("friction.\"a/b\"".into(), Some(7)));
+        let grains = "[[grains]]\nposition = [0.0, 0.0]\nradius = 1.0\ndensity = 1.0\nmaterial = \"a\"\n[[grains]]\nradus = 1.0\n";
+        assert_eq!(error(grains), ("grains[1].radus".into(), Some(12)));
+        let source = CaseSource::from_text(Path::new("c.toml"), "[contact]\n", &[]).unwrap();
+        let e = source.parse().unwrap_err();
+        assert_eq!((e.key.as_deref(), e.line), (Some("case"), None));
     }
 
     #[test]

@@ -1,7 +1,6 @@
-//! The contact set of one solve, as a structure of arrays. Walls enter as contacts with
-//! a static body (index `bodies − 1`, infinite mass) whose surface velocity is folded
-//! into the contact's velocity bias, so grain–grain and grain–wall contacts share one
-//! update.
+//! The contact set of one solve. Walls enter as contacts with a static body (the last
+//! body, infinite mass) whose surface velocity is folded into the contact's velocity
+//! bias, so grain–grain and grain–wall contacts share one update.
 
 use sablier_framework::Vec2;
 use sablier_framework::broadphase::CellGrid;
@@ -10,89 +9,74 @@ use sablier_framework::model::{Grains, Materials, Wall, perp};
 /// Marks a wall contact's key; wall keys sort after every grain–grain key.
 pub const WALL_FLAG: u64 = 1 << 63;
 
-#[derive(Default)]
-pub struct ContactSet {
-    /// First body (always a grain).
-    pub i: Vec<u32>,
-    /// Second body: a grain, or the static body for a wall contact.
-    pub j: Vec<u32>,
-    /// (i << 32 | j) between grains, WALL_FLAG | (i << 32 | wall) with a wall:
-    /// identifies the contact across steps, and the set is sorted by it.
-    pub key: Vec<u64>,
+/// What the solver reads and writes of a body, packed so that one contact update touches
+/// two cache lines of bodies.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SolverBody {
+    pub velocity: Vec2,
+    pub omega: f64,
+    pub inv_mass: f64,
+    pub radius: f64,
+    /// r / I: the spin change per unit tangential impulse.
+    pub radius_inv_inertia: f64,
+}
+
+/// One contact between body i (a grain) and body j (a grain, or the static body).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Contact {
+    pub i: u32,
+    pub j: u32,
     /// Unit normal from i towards j.
-    pub normal: Vec<Vec2>,
+    pub normal: Vec2,
     /// Normal velocity the contact must not fall below: −(gap/dt + wall normal speed).
-    pub bias_n: Vec<f64>,
+    pub bias_n: f64,
     /// Tangential velocity of the wall's surface at the contact (0 between grains),
     /// added to u_t.
-    pub bias_t: Vec<f64>,
+    pub bias_t: f64,
     /// 1 / W_nn and 1 / W_tt: inverse diagonal Delassus terms.
-    pub inv_wnn: Vec<f64>,
-    pub inv_wtt: Vec<f64>,
-    /// W_nn dt and W_tt dt: relative displacement per unit impulse.
-    pub wnn_dt: Vec<f64>,
-    pub wtt_dt: Vec<f64>,
-    pub mu: Vec<f64>,
-    pub normal_impulse: Vec<f64>,
-    pub tangent_impulse: Vec<f64>,
+    pub inv_wnn: f64,
+    pub inv_wtt: f64,
+    /// W_nn dt and W_tt dt: relative displacement over the step per unit impulse.
+    pub wnn_dt: f64,
+    pub wtt_dt: f64,
+    pub mu: f64,
+    pub normal_impulse: f64,
+    pub tangent_impulse: f64,
+}
+
+#[derive(Default)]
+pub struct ContactSet {
+    pub contacts: Vec<Contact>,
+    /// (i << 32 | j) between grains, WALL_FLAG | (i << 32 | wall) with a wall: the
+    /// contact's identity across steps. The set is sorted by it.
+    pub key: Vec<u64>,
     pub pairs: Vec<(u32, u32)>,
     pub grid: CellGrid,
 }
 
-/// Body arrays of one solve: the grains, then the static body of the walls.
-#[derive(Default)]
-pub struct Bodies {
-    pub velocity: Vec<Vec2>,
-    pub omega: Vec<f64>,
-    pub inv_mass: Vec<f64>,
-    pub inv_inertia: Vec<f64>,
-    pub radius: Vec<f64>,
+/// Loads the grains into solver bodies, plus the static body of the walls.
+pub fn load_bodies(grains: &Grains, bodies: &mut Vec<SolverBody>) {
+    bodies.clear();
+    bodies.extend((0..grains.len()).map(|k| SolverBody {
+        velocity: grains.velocity[k],
+        omega: grains.omega[k],
+        inv_mass: grains.inv_mass[k],
+        radius: grains.radius[k],
+        radius_inv_inertia: grains.radius[k] * grains.inv_inertia[k],
+    }));
+    bodies.push(SolverBody::default());
 }
 
-impl Bodies {
-    pub fn load(&mut self, grains: &Grains) {
-        self.velocity.clone_from(&grains.velocity);
-        self.velocity.push(Vec2::zeros());
-        self.omega.clone_from(&grains.omega);
-        self.omega.push(0.0);
-        self.inv_mass.clone_from(&grains.inv_mass);
-        self.inv_mass.push(0.0);
-        self.inv_inertia.clone_from(&grains.inv_inertia);
-        self.inv_inertia.push(0.0);
-        self.radius.clone_from(&grains.radius);
-        self.radius.push(0.0);
-    }
-
-    pub fn store(&self, grains: &mut Grains) {
-        let n = grains.len();
-        grains.velocity.copy_from_slice(&self.velocity[..n]);
-        grains.omega.copy_from_slice(&self.omega[..n]);
-    }
-
-    pub fn static_body(&self) -> u32 {
-        (self.velocity.len() - 1) as u32
+pub fn store_bodies(bodies: &[SolverBody], grains: &mut Grains) {
+    for (k, body) in bodies[..grains.len()].iter().enumerate() {
+        grains.velocity[k] = body.velocity;
+        grains.omega[k] = body.omega;
     }
 }
 
 impl ContactSet {
     pub fn len(&self) -> usize {
-        self.i.len()
-    }
-
-    fn clear(&mut self) {
-        self.i.clear();
-        self.j.clear();
-        self.key.clear();
-        self.normal.clear();
-        self.bias_n.clear();
-        self.bias_t.clear();
-        self.inv_wnn.clear();
-        self.inv_wtt.clear();
-        self.wnn_dt.clear();
-        self.wtt_dt.clear();
-        self.mu.clear();
-        self.normal_impulse.clear();
-        self.tangent_impulse.clear();
+        self.contacts.len()
     }
 
     /// Detects every grain–grain and grain–wall pair within the alert distance, in
@@ -102,11 +86,12 @@ impl ContactSet {
         grains: &Grains,
         walls: &[Wall],
         materials: &Materials,
-        bodies: &Bodies,
+        bodies: &[SolverBody],
         dt: f64,
         alert: f64,
     ) {
-        self.clear();
+        self.contacts.clear();
+        self.key.clear();
         let mut pairs = std::mem::take(&mut self.pairs);
         self.grid.close_pairs(
             &grains.position,
@@ -116,7 +101,7 @@ impl ContactSet {
             &mut pairs,
         );
         pairs.sort_unstable();
-        let static_body = bodies.static_body();
+        let static_body = (bodies.len() - 1) as u32;
         for &(a, b) in &pairs {
             let (i, j) = (a as usize, b as usize);
             if grains.inv_mass[i] == 0.0 && grains.inv_mass[j] == 0.0 {
@@ -175,7 +160,7 @@ impl ContactSet {
     #[allow(clippy::too_many_arguments)]
     fn push(
         &mut self,
-        bodies: &Bodies,
+        bodies: &[SolverBody],
         i: u32,
         j: u32,
         key: u64,
@@ -185,24 +170,24 @@ impl ContactSet {
         mu: f64,
         dt: f64,
     ) {
-        let (a, b) = (i as usize, j as usize);
-        // W_nn = 1/m_i + 1/m_j; W_tt adds r²/I per grain (eqs. 1–2 of the seed, per-grain a).
-        let wnn = bodies.inv_mass[a] + bodies.inv_mass[b];
-        let wtt = wnn
-            + bodies.radius[a] * bodies.radius[a] * bodies.inv_inertia[a]
-            + bodies.radius[b] * bodies.radius[b] * bodies.inv_inertia[b];
-        self.i.push(i);
-        self.j.push(j);
+        let (a, b) = (&bodies[i as usize], &bodies[j as usize]);
+        // W_nn = 1/m_i + 1/m_j; W_tt adds r²/I per grain (seed eqs. 1–2, per-grain a).
+        let wnn = a.inv_mass + b.inv_mass;
+        let wtt = wnn + a.radius * a.radius_inv_inertia + b.radius * b.radius_inv_inertia;
         self.key.push(key);
-        self.normal.push(normal);
-        self.bias_n.push(-bias_n);
-        self.bias_t.push(bias_t);
-        self.inv_wnn.push(1.0 / wnn);
-        self.inv_wtt.push(1.0 / wtt);
-        self.wnn_dt.push(wnn * dt);
-        self.wtt_dt.push(wtt * dt);
-        self.mu.push(mu);
-        self.normal_impulse.push(0.0);
-        self.tangent_impulse.push(0.0);
+        self.contacts.push(Contact {
+            i,
+            j,
+            normal,
+            bias_n: -bias_n,
+            bias_t,
+            inv_wnn: 1.0 / wnn,
+            inv_wtt: 1.0 / wtt,
+            wnn_dt: wnn * dt,
+            wtt_dt: wtt * dt,
+            mu,
+            normal_impulse: 0.0,
+            tangent_impulse: 0.0,
+        });
     }
 }

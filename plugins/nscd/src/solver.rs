@@ -1,132 +1,190 @@
-//! Worklist Gauss–Seidel on the contact impulses (the seed's Algorithm 1), each update
-//! derived from the impulse equations rather than transcribed:
+//! Gauss–Seidel on the contact impulses over a worklist (the seed's Algorithm 1), each
+//! update derived from the impulse equations rather than transcribed:
 //!
-//! with u = velocity of j's contact point relative to i's,
+//! with u the velocity of j's contact point relative to i's,
 //!   u_n = (v_j − v_i)·n,  u_t = (v_j − v_i)·t − ω_i r_i − ω_j r_j,  t = ẑ × n,
 //! an impulse P = p_n n + p_t t on j (−P on i) changes them by
-//!   Δu_n = W_nn Δp_n,  W_nn = 1/m_i + 1/m_j                           (seed eq. 1)
-//!   Δu_t = W_tt Δp_t,  W_tt = W_nn + r_i²/I_i + r_j²/I_j = Σ (1 + 1/a)/m  (seed eq. 2)
-//! Non-penetration at the end of the step, gap + dt u_n ≥ 0, with p_n ≥ 0 complementary:
+//!   Δu_n = W_nn Δp_n,  W_nn = 1/m_i + 1/m_j                             (seed eq. 1)
+//!   Δu_t = W_tt Δp_t,  W_tt = W_nn + r_i²/I_i + r_j²/I_j = Σ (1 + 1/a)/m   (seed eq. 2)
+//! Non-penetration at the end of the step, gap + dt u_n ≥ 0, complementary to p_n ≥ 0:
 //!   p_n ← max(0, p_n − (u_n + gap/dt) / W_nn).
 //! Coulomb: p_t ← proj_[−μ p_n, μ p_n](p_t − u_t / W_tt), relaxed by ω.
-//! The sliding impulse is μ p_n (not μ δv_n in velocity), and ω_i changes by
-//! −r_i Δp_t / I_i (r_i, not r_j): the two slips of the printed algorithm.
+//! The sliding impulse is μ p_n (the printed algorithm clamps a velocity to μ δv_n), and
+//! ω_i changes by −r_i Δp_t / I_i (the printed one divides by r_j).
+//!
+//! The worklist: a contact is solved again while an update of a contact it shares a
+//! grain with corrected the relative displacement by more than the tolerance. Sweeps
+//! visit the listed contacts in key order, alternating direction (symmetric
+//! Gauss–Seidel), which is deterministic and cache friendly.
 
-use std::collections::VecDeque;
-
+use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
-use crate::contacts::{Bodies, ContactSet, WALL_FLAG};
+use crate::contacts::{Contact, ContactSet, SolverBody, WALL_FLAG, load_bodies, store_bodies};
 use crate::params::NscdSettings;
 use crate::warm::WarmStart;
 
 pub struct Nscd {
     settings: NscdSettings,
-    contacts: ContactSet,
-    bodies: Bodies,
-    /// CSR adjacency: contacts of each grain.
+    set: ContactSet,
+    bodies: Vec<SolverBody>,
+    /// CSR adjacency: the contacts of each grain.
     adjacency_start: Vec<u32>,
     adjacency: Vec<u32>,
-    queue: VecDeque<u32>,
-    queued: Vec<bool>,
+    fill: Vec<u32>,
+    listed: Vec<bool>,
     last_correction: Vec<f64>,
     warm: WarmStart,
+}
+
+/// Applies the impulse change (Δp_n, Δp_t) of `c` to its two bodies.
+#[inline(always)]
+fn apply(bodies: &mut [SolverBody], c: &Contact, dpn: f64, dpt: f64) {
+    let impulse = dpn * c.normal + dpt * perp(c.normal);
+    let (i, j) = (c.i as usize, c.j as usize);
+    let bi = &mut bodies[i];
+    bi.velocity -= bi.inv_mass * impulse;
+    bi.omega -= bi.radius_inv_inertia * dpt;
+    let bj = &mut bodies[j];
+    bj.velocity += bj.inv_mass * impulse;
+    bj.omega -= bj.radius_inv_inertia * dpt;
+}
+
+/// One local solve of `c`; returns the relative displacement it corrected (m).
+#[inline(always)]
+fn update(bodies: &mut [SolverBody], c: &mut Contact, relaxation: f64, frictionless: bool) -> f64 {
+    let (bi, bj) = (&bodies[c.i as usize], &bodies[c.j as usize]);
+    let relative = bj.velocity - bi.velocity;
+    let u_n = relative.dot(&c.normal);
+    let pn_old = c.normal_impulse;
+    let pn = (pn_old - (u_n - c.bias_n) * c.inv_wnn).max(0.0);
+    c.normal_impulse = pn;
+    let dpn = pn - pn_old;
+    let mut dpt = 0.0;
+    if !frictionless {
+        let u_t =
+            relative.dot(&perp(c.normal)) - bi.omega * bi.radius - bj.omega * bj.radius + c.bias_t;
+        let pt_old = c.tangent_impulse;
+        let bound = c.mu * pn;
+        let projected = (pt_old - u_t * c.inv_wtt).clamp(-bound, bound);
+        let pt = (pt_old + relaxation * (projected - pt_old)).clamp(-bound, bound);
+        c.tangent_impulse = pt;
+        dpt = pt - pt_old;
+    }
+    apply(bodies, c, dpn, dpt);
+    (dpn.abs() * c.wnn_dt).max(dpt.abs() * c.wtt_dt)
 }
 
 impl Nscd {
     pub fn new(settings: NscdSettings) -> Self {
         Nscd {
             settings,
-            contacts: ContactSet::default(),
-            bodies: Bodies::default(),
+            set: ContactSet::default(),
+            bodies: Vec::new(),
             adjacency_start: Vec::new(),
             adjacency: Vec::new(),
-            queue: VecDeque::new(),
-            queued: Vec::new(),
+            fill: Vec::new(),
+            listed: Vec::new(),
             last_correction: Vec::new(),
             warm: WarmStart::default(),
         }
     }
 
     fn build_adjacency(&mut self, grains: usize) {
-        let c = &self.contacts;
-        self.adjacency_start.clear();
-        self.adjacency_start.resize(grains + 2, 0);
-        for k in 0..c.len() {
-            self.adjacency_start[c.i[k] as usize + 1] += 1;
-            self.adjacency_start[c.j[k] as usize + 1] += 1;
+        let contacts = &self.set.contacts;
+        let start = &mut self.adjacency_start;
+        start.clear();
+        start.resize(grains + 2, 0);
+        for c in contacts {
+            start[c.i as usize + 1] += 1;
+            start[c.j as usize + 1] += 1;
         }
         for g in 0..=grains {
-            self.adjacency_start[g + 1] += self.adjacency_start[g];
+            start[g + 1] += start[g];
         }
         self.adjacency.clear();
-        self.adjacency.resize(2 * c.len(), 0);
-        let mut fill: Vec<u32> = self.adjacency_start.clone();
-        for k in 0..c.len() {
-            for body in [c.i[k], c.j[k]] {
-                let slot = &mut fill[body as usize];
-                self.adjacency[*slot as usize] = k as u32;
-                *slot += 1;
+        self.adjacency.resize(2 * contacts.len(), 0);
+        self.fill.clone_from(start);
+        for (k, c) in contacts.iter().enumerate() {
+            for body in [c.i as usize, c.j as usize] {
+                self.adjacency[self.fill[body] as usize] = k as u32;
+                self.fill[body] += 1;
             }
         }
     }
 
-    /// Applies impulse changes (Δp_n, Δp_t) of contact `k` to its two bodies.
-    #[inline(always)]
-    fn apply(bodies: &mut Bodies, contacts: &ContactSet, k: usize, dpn: f64, dpt: f64) {
-        let (i, j) = (contacts.i[k] as usize, contacts.j[k] as usize);
-        let n = contacts.normal[k];
-        let t = sablier_framework::model::perp(n);
-        let impulse = dpn * n + dpt * t;
-        bodies.velocity[i] -= bodies.inv_mass[i] * impulse;
-        bodies.velocity[j] += bodies.inv_mass[j] * impulse;
-        bodies.omega[i] -= bodies.radius[i] * bodies.inv_inertia[i] * dpt;
-        bodies.omega[j] -= bodies.radius[j] * bodies.inv_inertia[j] * dpt;
-    }
-
-    /// One local solve of contact `k`; returns the relative displacement it corrected (m).
-    #[inline(always)]
-    fn update(&mut self, k: usize, frictionless: bool) -> f64 {
-        let c = &mut self.contacts;
-        let b = &mut self.bodies;
-        let (i, j) = (c.i[k] as usize, c.j[k] as usize);
-        let n = c.normal[k];
-        let relative = b.velocity[j] - b.velocity[i];
-        let u_n = relative.dot(&n);
-        let pn_old = c.normal_impulse[k];
-        let pn = (pn_old - (u_n - c.bias_n[k]) * c.inv_wnn[k]).max(0.0);
-        let dpn = pn - pn_old;
-        c.normal_impulse[k] = pn;
-        let mut dpt = 0.0;
-        if !frictionless {
-            let t = sablier_framework::model::perp(n);
-            let u_t = relative.dot(&t) - b.omega[i] * b.radius[i] - b.omega[j] * b.radius[j]
-                + c.bias_t[k];
-            let pt_old = c.tangent_impulse[k];
-            let bound = c.mu[k] * pn;
-            let projected = (pt_old - u_t * c.inv_wtt[k]).clamp(-bound, bound);
-            let pt =
-                (pt_old + self.settings.relaxation * (projected - pt_old)).clamp(-bound, bound);
-            dpt = pt - pt_old;
-            c.tangent_impulse[k] = pt;
-        }
-        Self::apply(b, c, k, dpn, dpt);
-        (dpn.abs() * c.wnn_dt[k]).max(dpt.abs() * c.wtt_dt[k])
-    }
-
-    fn enqueue_neighbours(&mut self, k: usize, static_body: u32) {
-        for body in [self.contacts.i[k], self.contacts.j[k]] {
+    /// Lists again every contact of the two bodies of `c` (not the static body).
+    fn relist(&mut self, c: Contact, static_body: u32) {
+        for body in [c.i, c.j] {
             if body == static_body {
                 continue;
             }
-            let range = self.adjacency_start[body as usize] as usize
-                ..self.adjacency_start[body as usize + 1] as usize;
-            for a in range {
-                let other = self.adjacency[a];
-                if !self.queued[other as usize] {
-                    self.queued[other as usize] = true;
-                    self.queue.push_back(other);
+            let (a, b) = (
+                self.adjacency_start[body as usize],
+                self.adjacency_start[body as usize + 1],
+            );
+            for &other in &self.adjacency[a as usize..b as usize] {
+                self.listed[other as usize] = true;
+            }
+        }
+    }
+
+    /// Sweeps until no contact is listed or the iteration cap is reached; returns the
+    /// number of sweeps and of updates.
+    fn iterate(&mut self, frictionless: bool) -> (u32, u64) {
+        let count = self.set.len();
+        let static_body = (self.bodies.len() - 1) as u32;
+        let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
+        let mut updates = 0u64;
+        for sweep in 0..self.settings.max_iterations {
+            let mut any = false;
+            for step in 0..count {
+                let k = if sweep % 2 == 0 {
+                    step
+                } else {
+                    count - 1 - step
+                };
+                if !self.listed[k] {
+                    continue;
                 }
+                self.listed[k] = false;
+                let correction = update(
+                    &mut self.bodies,
+                    &mut self.set.contacts[k],
+                    relaxation,
+                    frictionless,
+                );
+                self.last_correction[k] = correction;
+                updates += 1;
+                if correction > tolerance {
+                    any = true;
+                    let c = self.set.contacts[k];
+                    self.relist(c, static_body);
+                }
+            }
+            if !any {
+                return (sweep + 1, updates);
+            }
+        }
+        (self.settings.max_iterations, updates)
+    }
+
+    fn finish(&self, grains: &mut Grains, report: &mut ContactReport) {
+        store_bodies(&self.bodies, grains);
+        let static_body = (self.bodies.len() - 1) as u32;
+        for (c, &key) in self.set.contacts.iter().zip(&self.set.key) {
+            if c.normal_impulse <= 0.0 {
+                continue;
+            }
+            report.active_contacts += 1;
+            report.contacts_per_grain[c.i as usize] += 1;
+            if c.j == static_body {
+                debug_assert!(key & WALL_FLAG != 0);
+                let wall = (key & 0xFFFF_FFFF) as usize;
+                report.wall_impulse[wall] +=
+                    c.normal_impulse * c.normal + c.tangent_impulse * perp(c.normal);
+            } else {
+                report.contacts_per_grain[c.j as usize] += 1;
             }
         }
     }
@@ -137,8 +195,8 @@ impl ContactSolver for Nscd {
         let grains = problem.grains;
         report.reset(grains.len(), problem.walls.len());
         report.tolerance = self.settings.tolerance;
-        self.bodies.load(grains);
-        self.contacts.detect(
+        load_bodies(grains, &mut self.bodies);
+        self.set.detect(
             grains,
             problem.walls,
             problem.materials,
@@ -146,81 +204,36 @@ impl ContactSolver for Nscd {
             problem.dt,
             problem.alert_distance,
         );
-        let count = self.contacts.len();
+        let count = self.set.len();
         report.contacts = count;
-        if count == 0 {
-            self.warm.store(&self.contacts, problem.dt);
-            return;
-        }
-        self.build_adjacency(grains.len());
-        let frictionless = problem.materials.frictionless();
-        if self.settings.warm_start {
-            self.warm.load(&mut self.contacts, problem.dt);
-            for k in 0..count {
-                let (pn, pt) = (
-                    self.contacts.normal_impulse[k],
-                    self.contacts.tangent_impulse[k],
-                );
-                if pn != 0.0 || pt != 0.0 {
-                    Self::apply(&mut self.bodies, &self.contacts, k, pn, pt);
+        if count > 0 {
+            self.build_adjacency(grains.len());
+            if self.settings.warm_start {
+                self.warm.load(&mut self.set, problem.dt);
+                for c in &self.set.contacts {
+                    if c.normal_impulse != 0.0 || c.tangent_impulse != 0.0 {
+                        apply(&mut self.bodies, c, c.normal_impulse, c.tangent_impulse);
+                    }
                 }
             }
+            self.listed.clear();
+            self.listed.resize(count, true);
+            self.last_correction.clear();
+            self.last_correction.resize(count, f64::INFINITY);
+            let (sweeps, updates) = self.iterate(problem.materials.frictionless());
+            report.updates = updates;
+            report.iterations = sweeps as f64;
+            report.residual = self.last_correction.iter().copied().fold(0.0, f64::max);
+            report.converged =
+                !self.listed.iter().any(|l| *l) && report.residual <= self.settings.tolerance;
         }
-        self.queue.clear();
-        self.queue.extend(0..count as u32);
-        self.queued.clear();
-        self.queued.resize(count, true);
-        self.last_correction.clear();
-        self.last_correction.resize(count, f64::INFINITY);
-        let budget = self.settings.max_iterations as u64 * count as u64;
-        let static_body = self.bodies.static_body();
-        let mut updates = 0u64;
-        while let Some(k) = self.queue.pop_front() {
-            let k = k as usize;
-            self.queued[k] = false;
-            let correction = self.update(k, frictionless);
-            self.last_correction[k] = correction;
-            updates += 1;
-            if correction > self.settings.tolerance {
-                self.enqueue_neighbours(k, static_body);
-            }
-            if updates >= budget {
-                break;
-            }
-        }
-        report.updates = updates;
-        report.iterations = updates as f64 / count as f64;
-        report.residual = self.last_correction.iter().copied().fold(0.0, f64::max);
-        report.converged = self.queue.is_empty() && report.residual <= self.settings.tolerance;
         self.finish(grains, report);
-        self.warm.store(&self.contacts, problem.dt);
+        if self.settings.warm_start {
+            self.warm.store(&self.set, problem.dt);
+        }
     }
 
     fn reject_step(&mut self) {
         self.warm.reject();
-    }
-}
-
-impl Nscd {
-    fn finish(&self, grains: &mut sablier_framework::model::Grains, report: &mut ContactReport) {
-        self.bodies.store(grains);
-        let c = &self.contacts;
-        let static_body = self.bodies.static_body();
-        for k in 0..c.len() {
-            if c.normal_impulse[k] <= 0.0 {
-                continue;
-            }
-            report.active_contacts += 1;
-            report.contacts_per_grain[c.i[k] as usize] += 1;
-            if c.j[k] == static_body {
-                let wall = (c.key[k] & 0xFFFF_FFFF) as usize;
-                debug_assert!(c.key[k] & WALL_FLAG != 0);
-                let t = sablier_framework::model::perp(c.normal[k]);
-                report.wall_impulse[wall] +=
-                    c.normal_impulse[k] * c.normal[k] + c.tangent_impulse[k] * t;
-            } else {
-                report.contacts_per_grain[c.j[k] as usize] += 1;
-            }
-        }
     }
 }

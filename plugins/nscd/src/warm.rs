@@ -4,22 +4,33 @@
 use crate::contacts::ContactSet;
 
 #[derive(Default)]
+struct Impulses {
+    /// Sorted, as the contact set is.
+    key: Vec<u64>,
+    normal: Vec<f64>,
+    tangent: Vec<f64>,
+    dt: f64,
+}
+
+#[derive(Default)]
 pub struct WarmStart {
-    /// Keys, normal and tangential impulses of the last accepted solve, sorted by key.
-    accepted: (Vec<u64>, Vec<f64>, Vec<f64>, f64),
-    /// Those of the latest solve, accepted when the next solve starts.
-    pending: (Vec<u64>, Vec<f64>, Vec<f64>, f64),
+    accepted: Impulses,
+    /// The latest solve's, accepted when the next solve starts unless rejected.
+    pending: Impulses,
     pending_valid: bool,
 }
 
 impl WarmStart {
-    /// Records the latest solve's impulses (sorted by key, as the contact set is).
-    pub fn store(&mut self, contacts: &ContactSet, dt: f64) {
+    pub fn store(&mut self, set: &ContactSet, dt: f64) {
         let p = &mut self.pending;
-        p.0.clone_from(&contacts.key);
-        p.1.clone_from(&contacts.normal_impulse);
-        p.2.clone_from(&contacts.tangent_impulse);
-        p.3 = dt;
+        p.key.clone_from(&set.key);
+        p.normal.clear();
+        p.normal
+            .extend(set.contacts.iter().map(|c| c.normal_impulse));
+        p.tangent.clear();
+        p.tangent
+            .extend(set.contacts.iter().map(|c| c.tangent_impulse));
+        p.dt = dt;
         self.pending_valid = true;
     }
 
@@ -28,26 +39,25 @@ impl WarmStart {
         self.pending_valid = false;
     }
 
-    /// Sets the initial impulses of `contacts` from the last accepted step.
-    pub fn load(&mut self, contacts: &mut ContactSet, dt: f64) {
+    /// Sets the initial impulses of `set` from the last accepted step.
+    pub fn load(&mut self, set: &mut ContactSet, dt: f64) {
         if self.pending_valid {
             std::mem::swap(&mut self.accepted, &mut self.pending);
             self.pending_valid = false;
         }
-        let (keys, pn, pt, old_dt) = &self.accepted;
-        if keys.is_empty() || *old_dt <= 0.0 {
+        let old = &self.accepted;
+        if old.key.is_empty() || old.dt <= 0.0 {
             return;
         }
-        let scale = dt / old_dt;
+        let scale = dt / old.dt;
         let mut a = 0;
-        for k in 0..contacts.len() {
-            let key = contacts.key[k];
-            while a < keys.len() && keys[a] < key {
+        for (contact, &key) in set.contacts.iter_mut().zip(&set.key) {
+            while a < old.key.len() && old.key[a] < key {
                 a += 1;
             }
-            if a < keys.len() && keys[a] == key {
-                contacts.normal_impulse[k] = scale * pn[a];
-                contacts.tangent_impulse[k] = scale * pt[a];
+            if a < old.key.len() && old.key[a] == key {
+                contact.normal_impulse = scale * old.normal[a];
+                contact.tangent_impulse = scale * old.tangent[a];
             }
         }
     }

@@ -1,0 +1,427 @@
+//! Bad input through the CLI (DESIGN.md, "Contracts"): every case here is the valid base
+//! case with one thing broken. `sablier run` must refuse it with exit code 2 and a single
+//! `error: ` line that names the case file, the offending key and, where the key is
+//! written in the file, `file:LINE:`. Nothing may be written: the output folder is not
+//! created.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+/// A valid case: two glass grains resting on a floor, from the plain "scene" scenario.
+const BASE: &str = r#"[case]
+name = "pile"
+end_time = 0.01
+dt_max = 1e-3
+output_every = 0.01
+domain = { min = [-1.0, -1.0], max = [1.0, 1.0] }
+[contact]
+solver = "nscd"
+[scenario]
+kind = "scene"
+[friction]
+"glass/glass" = 0.5
+"glass/wall" = 0.5
+[[walls]]
+name = "floor"
+kind = "segment"
+from = [-1.0, 0.0]
+to = [1.0, 0.0]
+material = "wall"
+[[grains]]
+position = [0.0, 0.01]
+radius = 0.01
+density = 2500.0
+material = "glass"
+[[grains]]
+position = [0.05, 0.01]
+radius = 0.01
+density = 2500.0
+material = "glass"
+"#;
+
+/// An empty scratch folder for one test.
+fn scratch(label: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join("bad_input")
+        .join(label);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("scratch folder");
+    dir
+}
+
+/// Writes `text` as `<label>.toml` in a fresh scratch folder; returns the case file and
+/// the output folder a run would write (not created).
+fn write_case(label: &str, text: &str) -> (PathBuf, PathBuf) {
+    let dir = scratch(label);
+    let case = dir.join(format!("{label}.toml"));
+    std::fs::write(&case, text).expect("case file written");
+    (case, dir.join("out"))
+}
+
+/// The base case with the `n`-th (0-based) occurrence of `from` replaced by `to`.
+fn variant(from: &str, n: usize, to: &str) -> String {
+    let (start, _) = BASE
+        .match_indices(from)
+        .nth(n)
+        .unwrap_or_else(|| panic!("occurrence {n} of {from:?} in the base case"));
+    format!("{}{to}{}", &BASE[..start], &BASE[start + from.len()..])
+}
+
+/// The 1-based line of `text` that is exactly `line`; there must be one.
+fn line_of(text: &str, line: &str) -> usize {
+    let found: Vec<usize> = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| l.trim() == line)
+        .map(|(k, _)| k + 1)
+        .collect();
+    assert_eq!(found.len(), 1, "{line:?} must be on one line: {found:?}");
+    found[0]
+}
+
+fn sablier(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sablier"))
+        .args(args)
+        .output()
+        .expect("sablier starts")
+}
+
+fn run(case: &Path, out: &Path, extra: &[&str]) -> Output {
+    let mut args = vec![
+        "run",
+        case.to_str().expect("utf-8 path"),
+        "--out",
+        out.to_str().expect("utf-8 path"),
+    ];
+    args.extend_from_slice(extra);
+    sablier(&args)
+}
+
+/// Asserts a refusal of bad input and returns the message (without `error: `).
+fn assert_refused(output: &Output, case: &Path, key: &str, line: Option<usize>) -> String {
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    assert_eq!(
+        output.status.code(),
+        Some(2),
+        "exit code of bad input; stderr:\n{stderr}"
+    );
+    assert!(!stderr.contains("panicked"), "a panic:\n{stderr}");
+    let lines: Vec<&str> = stderr.lines().collect();
+    assert_eq!(lines.len(), 1, "one line on stderr, got:\n{stderr}");
+    let message = lines[0]
+        .strip_prefix("error: ")
+        .unwrap_or_else(|| panic!("starts with `error: `: {stderr}"));
+    assert!(
+        stdout.trim().is_empty(),
+        "nothing on stdout, got:\n{stdout}"
+    );
+    let file = case.display().to_string();
+    assert!(message.contains(&file), "names the file {file}: {message}");
+    assert!(
+        message.contains(&format!("`{key}`")),
+        "names the key `{key}`: {message}"
+    );
+    if let Some(line) = line {
+        assert!(
+            message.contains(&format!("{file}:{line}:")),
+            "gives the line as {file}:{line}: — {message}"
+        );
+    }
+    message.to_owned()
+}
+
+/// `assert_refused` for a run, and the run wrote nothing.
+fn assert_run_refused(
+    output: &Output,
+    case: &Path,
+    out: &Path,
+    key: &str,
+    line: Option<usize>,
+) -> String {
+    let message = assert_refused(output, case, key, line);
+    assert!(
+        !out.exists(),
+        "bad input must write nothing, but {} exists",
+        out.display()
+    );
+    message
+}
+
+#[test]
+fn base_case_runs() {
+    let (case, out) = write_case("base", BASE);
+    let output = run(&case, &out, &["--quiet"]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "the base case runs; stderr:\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(out.join("summary.json").is_file());
+    assert!(out.join("series.csv").is_file());
+    let check = sablier(&["check", case.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0));
+}
+
+#[test]
+fn unknown_key_in_case_section() {
+    let text = variant("end_time = 0.01", 0, "end_tiem = 0.01");
+    let (case, out) = write_case("unknown_case_key", &text);
+    let line = line_of(&text, "end_tiem = 0.01");
+    let message = assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "case.end_tiem",
+        Some(line),
+    );
+    assert!(message.contains("end_time"), "suggests the keys: {message}");
+}
+
+#[test]
+fn unknown_key_in_plugin_section() {
+    let text = variant(
+        "solver = \"nscd\"\n",
+        0,
+        "solver = \"nscd\"\ntolerence = 1e-6\n",
+    );
+    let (case, out) = write_case("unknown_plugin_key", &text);
+    let line = line_of(&text, "tolerence = 1e-6");
+    let message = assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "contact.tolerence",
+        Some(line),
+    );
+    assert!(
+        message.contains("tolerance"),
+        "suggests the keys: {message}"
+    );
+}
+
+/// Unknown keys elsewhere: in a `[[grains]]` entry, in an inline table, a whole unknown
+/// section, and a missing `[case]`. The key path must be the one written in the file.
+#[test]
+fn unknown_and_missing_keys_are_named_where_they_are() {
+    let text = variant("radius = 0.01", 1, "radus = 0.01");
+    let (case, out) = write_case("unknown_grain_key", &text);
+    let line = line_of(&text, "radus = 0.01");
+    assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "grains[1].radus",
+        Some(line),
+    );
+
+    let text = variant("max = [1.0, 1.0]", 0, "mx = [1.0, 1.0]");
+    let (case, out) = write_case("unknown_inline_key", &text);
+    let line = line_of(&text, "domain = { min = [-1.0, -1.0], mx = [1.0, 1.0] }");
+    assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "case.domain.mx",
+        Some(line),
+    );
+
+    let text = variant("[friction]", 0, "[frictions]");
+    let (case, out) = write_case("unknown_section", &text);
+    let line = line_of(&text, "[frictions]");
+    assert_run_refused(&run(&case, &out, &[]), &case, &out, "frictions", Some(line));
+
+    let start = BASE.find("[contact]").unwrap();
+    let (case, out) = write_case("missing_case_section", &BASE[start..]);
+    let message = assert_run_refused(&run(&case, &out, &[]), &case, &out, "case", None);
+    assert!(message.contains("missing"), "{message}");
+}
+
+#[test]
+fn wrong_type() {
+    let text = variant("dt_max = 1e-3", 0, "dt_max = \"fast\"");
+    let (case, out) = write_case("wrong_type", &text);
+    let line = line_of(&text, "dt_max = \"fast\"");
+    let message = assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "case.dt_max",
+        Some(line),
+    );
+    assert!(message.contains("\"fast\""), "shows the value: {message}");
+
+    let text = variant("radius = 0.01", 1, "radius = \"big\"");
+    let (case, out) = write_case("wrong_type_grain", &text);
+    let line = line_of(&text, "radius = \"big\"");
+    assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "grains[1].radius",
+        Some(line),
+    );
+}
+
+#[test]
+fn negative_and_zero_radius() {
+    for (label, radius) in [("negative_radius", "-0.01"), ("zero_radius", "0.0")] {
+        let bad = format!("radius = {radius}");
+        let text = variant("radius = 0.01", 1, &bad);
+        let (case, out) = write_case(label, &text);
+        let line = line_of(&text, &bad);
+        let message = assert_run_refused(
+            &run(&case, &out, &[]),
+            &case,
+            &out,
+            "grains[1].radius",
+            Some(line),
+        );
+        assert!(message.contains("grain 1"), "names the grain: {message}");
+        assert!(
+            message.contains("positive"),
+            "says what is wrong: {message}"
+        );
+    }
+}
+
+#[test]
+fn zero_density() {
+    let text = variant("density = 2500.0", 1, "density = 0.0");
+    let (case, out) = write_case("zero_density", &text);
+    let line = line_of(&text, "density = 0.0");
+    let message = assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "grains[1].density",
+        Some(line),
+    );
+    assert!(message.contains("grain 1"), "names the grain: {message}");
+    assert!(
+        message.contains("positive"),
+        "says what is wrong: {message}"
+    );
+}
+
+#[test]
+fn overlapping_initial_grains() {
+    let text = variant("position = [0.05, 0.01]", 0, "position = [0.01, 0.01]");
+    let (case, out) = write_case("overlap", &text);
+    let line = line_of(&text, "position = [0.01, 0.01]");
+    let message = assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "grains[1].position",
+        Some(line),
+    );
+    assert!(
+        message.contains("grain 0 and grain 1 overlap"),
+        "names both grains: {message}"
+    );
+}
+
+#[test]
+fn grain_outside_domain() {
+    let text = variant("position = [0.05, 0.01]", 0, "position = [5.0, 0.01]");
+    let (case, out) = write_case("outside", &text);
+    let line = line_of(&text, "position = [5.0, 0.01]");
+    let message = assert_run_refused(
+        &run(&case, &out, &[]),
+        &case,
+        &out,
+        "grains[1].position",
+        Some(line),
+    );
+    assert!(message.contains("grain 1"), "names the grain: {message}");
+    assert!(message.contains("outside the domain"), "{message}");
+}
+
+#[test]
+fn unknown_plugin_names() {
+    let registry = sablier::builtin_registry();
+    let contact: Vec<&str> = registry.contact.keys().copied().collect();
+    let scenario: Vec<&str> = registry.scenario.keys().copied().collect();
+    for (label, from, to, key, registered) in [
+        (
+            "unknown_solver",
+            "solver = \"nscd\"",
+            "solver = \"nope\"",
+            "contact.solver",
+            &contact,
+        ),
+        (
+            "unknown_scenario",
+            "kind = \"scene\"",
+            "kind = \"nope\"",
+            "scenario.kind",
+            &scenario,
+        ),
+    ] {
+        let text = variant(from, 0, to);
+        let (case, out) = write_case(label, &text);
+        let line = line_of(&text, to);
+        let message = assert_run_refused(&run(&case, &out, &[]), &case, &out, key, Some(line));
+        assert!(message.contains("nope"), "names the plugin: {message}");
+        assert!(!registered.is_empty());
+        for name in registered.iter() {
+            assert!(message.contains(name), "lists `{name}`: {message}");
+        }
+    }
+}
+
+#[test]
+fn bad_set_overrides() {
+    let (case, out) = write_case("bad_set_path", BASE);
+    // `case.name` is a string: there is no `x` under it.
+    let message = assert_run_refused(
+        &run(&case, &out, &["--set", "case.name.x=1"]),
+        &case,
+        &out,
+        "case.name.x",
+        Some(line_of(BASE, "name = \"pile\"")),
+    );
+    assert!(
+        message.contains("--set"),
+        "says it is an override: {message}"
+    );
+
+    let (case, out) = write_case("bad_set_type", BASE);
+    let message = assert_run_refused(
+        &run(&case, &out, &["--set", "case.dt_max=fast"]),
+        &case,
+        &out,
+        "case.dt_max",
+        Some(line_of(BASE, "dt_max = 1e-3")),
+    );
+    assert!(
+        message.contains("--set"),
+        "says it is an override: {message}"
+    );
+    assert!(message.contains("\"fast\""), "shows the value: {message}");
+}
+
+#[test]
+fn check_refuses_bad_input_and_accepts_a_shipped_case() {
+    let text = variant("radius = 0.01", 1, "radius = -0.01");
+    let (case, _) = write_case("check_negative_radius", &text);
+    let line = line_of(&text, "radius = -0.01");
+    assert_refused(
+        &sablier(&["check", case.to_str().unwrap()]),
+        &case,
+        "grains[1].radius",
+        Some(line),
+    );
+
+    let shipped = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/inclined_plane.toml");
+    let output = sablier(&["check", shipped.to_str().unwrap()]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "stderr:\n{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    assert!(output.stderr.is_empty());
+}
