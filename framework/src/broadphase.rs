@@ -45,6 +45,9 @@ impl CellGrid {
         pairs: &mut Vec<(u32, u32)>,
     ) {
         if members.len() < 2 {
+            // One cell holds everything: no pairs, and `cell_of` stays valid.
+            self.cell_of.clear();
+            self.cell_of.resize(position.len(), 0);
             return;
         }
         let mut lo = Vec2::repeat(f64::INFINITY);
@@ -125,6 +128,12 @@ impl CellGrid {
                 }
             }
         }
+    }
+
+    /// Row-major cell of grain `i` in the last `close_pairs` call (rows go up in y):
+    /// an order along which Gauss–Seidel sweeps follow the load path of gravity.
+    pub fn cell_of(&self, i: usize) -> u32 {
+        self.cell_of[i]
     }
 
     fn range(&self, cell: usize) -> std::ops::Range<usize> {

@@ -162,7 +162,7 @@ fn run_loop(
         while sim.state.time < target {
             let remaining = target - sim.state.time;
             // Split the approach to an output time evenly rather than end on a sliver.
-            let limit = if remaining <= settings.dt_max {
+            let limit = if remaining <= settings.dt_max * (1.0 + 1e-9) {
                 remaining
             } else if remaining < 2.0 * settings.dt_max {
                 0.5 * remaining

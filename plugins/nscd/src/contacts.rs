@@ -48,10 +48,12 @@ pub struct Contact {
 pub struct ContactSet {
     pub contacts: Vec<Contact>,
     /// (i << 32 | j) between grains, WALL_FLAG | (i << 32 | wall) with a wall: the
-    /// contact's identity across steps. The set is sorted by it.
+    /// contact's identity across steps.
     pub key: Vec<u64>,
     pub pairs: Vec<(u32, u32)>,
     pub grid: CellGrid,
+    order: Vec<(u64, u64, u32)>,
+    scratch: Vec<Contact>,
 }
 
 /// Loads the grains into solver bodies, plus the static body of the walls.
@@ -79,8 +81,9 @@ impl ContactSet {
         self.contacts.len()
     }
 
-    /// Detects every grain–grain and grain–wall pair within the alert distance, in
-    /// increasing key order so the solve order is deterministic and cache friendly.
+    /// Detects every grain–grain and grain–wall pair within the alert distance, ordered
+    /// by the cell of grain i (rows going up) then by key: deterministic, cache
+    /// friendly, and sweeps that run along gravity's load path.
     pub fn detect(
         &mut self,
         grains: &Grains,
@@ -155,6 +158,27 @@ impl ContactSet {
             }
         }
         self.pairs = pairs;
+        self.sort_spatially();
+    }
+
+    fn sort_spatially(&mut self) {
+        let mut order = std::mem::take(&mut self.order);
+        order.clear();
+        order.extend(
+            self.contacts
+                .iter()
+                .zip(&self.key)
+                .enumerate()
+                .map(|(k, (c, &key))| (self.grid.cell_of(c.i as usize) as u64, key, k as u32)),
+        );
+        order.sort_unstable();
+        self.scratch.clear();
+        self.scratch
+            .extend(order.iter().map(|&(_, _, k)| self.contacts[k as usize]));
+        std::mem::swap(&mut self.contacts, &mut self.scratch);
+        self.key.clear();
+        self.key.extend(order.iter().map(|&(_, key, _)| key));
+        self.order = order;
     }
 
     #[allow(clippy::too_many_arguments)]

@@ -50,29 +50,46 @@ fn apply(bodies: &mut [SolverBody], c: &Contact, dpn: f64, dpt: f64) {
     bj.omega -= bj.radius_inv_inertia * dpt;
 }
 
-/// One local solve of `c`; returns the relative displacement it corrected (m).
+/// The local solution of `c` given the current body velocities: the impulse changes
+/// (Δp_n, Δp_t) that satisfy its constraint and Coulomb's law, others held fixed.
 #[inline(always)]
-fn update(bodies: &mut [SolverBody], c: &mut Contact, relaxation: f64, frictionless: bool) -> f64 {
+fn local_solve(
+    bodies: &[SolverBody],
+    c: &Contact,
+    relaxation: f64,
+    frictionless: bool,
+) -> (f64, f64) {
     let (bi, bj) = (&bodies[c.i as usize], &bodies[c.j as usize]);
     let relative = bj.velocity - bi.velocity;
     let u_n = relative.dot(&c.normal);
-    let pn_old = c.normal_impulse;
-    let pn = (pn_old - (u_n - c.bias_n) * c.inv_wnn).max(0.0);
-    c.normal_impulse = pn;
-    let dpn = pn - pn_old;
-    let mut dpt = 0.0;
-    if !frictionless {
-        let u_t =
-            relative.dot(&perp(c.normal)) - bi.omega * bi.radius - bj.omega * bj.radius + c.bias_t;
-        let pt_old = c.tangent_impulse;
-        let bound = c.mu * pn;
-        let projected = (pt_old - u_t * c.inv_wtt).clamp(-bound, bound);
-        let pt = (pt_old + relaxation * (projected - pt_old)).clamp(-bound, bound);
-        c.tangent_impulse = pt;
-        dpt = pt - pt_old;
+    let pn = (c.normal_impulse - (u_n - c.bias_n) * c.inv_wnn).max(0.0);
+    let dpn = pn - c.normal_impulse;
+    if frictionless {
+        return (dpn, 0.0);
     }
-    apply(bodies, c, dpn, dpt);
+    let u_t =
+        relative.dot(&perp(c.normal)) - bi.omega * bi.radius - bj.omega * bj.radius + c.bias_t;
+    let pt_old = c.tangent_impulse;
+    let bound = c.mu * pn;
+    let projected = (pt_old - u_t * c.inv_wtt).clamp(-bound, bound);
+    let pt = (pt_old + relaxation * (projected - pt_old)).clamp(-bound, bound);
+    (dpn, pt - pt_old)
+}
+
+/// The relative displacement over the step (m) that an impulse change corrects.
+#[inline(always)]
+fn correction(c: &Contact, dpn: f64, dpt: f64) -> f64 {
     (dpn.abs() * c.wnn_dt).max(dpt.abs() * c.wtt_dt)
+}
+
+/// One local solve of `c`, applied; returns the relative displacement it corrected (m).
+#[inline(always)]
+fn update(bodies: &mut [SolverBody], c: &mut Contact, relaxation: f64, frictionless: bool) -> f64 {
+    let (dpn, dpt) = local_solve(bodies, c, relaxation, frictionless);
+    c.normal_impulse += dpn;
+    c.tangent_impulse += dpt;
+    apply(bodies, c, dpn, dpt);
+    correction(c, dpn, dpt)
 }
 
 impl Nscd {
@@ -162,11 +179,28 @@ impl Nscd {
                     self.relist(c, static_body);
                 }
             }
-            if !any {
+            if !any && self.verify(frictionless) {
                 return (sweep + 1, updates);
             }
         }
         (self.settings.max_iterations, updates)
+    }
+
+    /// Evaluates every contact's local correction at the final velocities (without
+    /// applying it): the honest residual. Contacts above the tolerance are listed again.
+    fn verify(&mut self, frictionless: bool) -> bool {
+        let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
+        let mut converged = true;
+        for (k, c) in self.set.contacts.iter().enumerate() {
+            let (dpn, dpt) = local_solve(&self.bodies, c, relaxation, frictionless);
+            let residual = correction(c, dpn, dpt);
+            self.last_correction[k] = residual;
+            if residual > tolerance {
+                self.listed[k] = true;
+                converged = false;
+            }
+        }
+        converged
     }
 
     fn finish(&self, grains: &mut Grains, report: &mut ContactReport) {

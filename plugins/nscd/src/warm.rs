@@ -5,10 +5,8 @@ use crate::contacts::ContactSet;
 
 #[derive(Default)]
 struct Impulses {
-    /// Sorted, as the contact set is.
-    key: Vec<u64>,
-    normal: Vec<f64>,
-    tangent: Vec<f64>,
+    /// (key, normal impulse, tangential impulse), sorted by key.
+    by_key: Vec<(u64, f64, f64)>,
     dt: f64,
 }
 
@@ -23,13 +21,14 @@ pub struct WarmStart {
 impl WarmStart {
     pub fn store(&mut self, set: &ContactSet, dt: f64) {
         let p = &mut self.pending;
-        p.key.clone_from(&set.key);
-        p.normal.clear();
-        p.normal
-            .extend(set.contacts.iter().map(|c| c.normal_impulse));
-        p.tangent.clear();
-        p.tangent
-            .extend(set.contacts.iter().map(|c| c.tangent_impulse));
+        p.by_key.clear();
+        p.by_key.extend(
+            set.key
+                .iter()
+                .zip(&set.contacts)
+                .map(|(&key, c)| (key, c.normal_impulse, c.tangent_impulse)),
+        );
+        p.by_key.sort_unstable_by_key(|entry| entry.0);
         p.dt = dt;
         self.pending_valid = true;
     }
@@ -46,18 +45,14 @@ impl WarmStart {
             self.pending_valid = false;
         }
         let old = &self.accepted;
-        if old.key.is_empty() || old.dt <= 0.0 {
+        if old.by_key.is_empty() || old.dt <= 0.0 {
             return;
         }
         let scale = dt / old.dt;
-        let mut a = 0;
         for (contact, &key) in set.contacts.iter_mut().zip(&set.key) {
-            while a < old.key.len() && old.key[a] < key {
-                a += 1;
-            }
-            if a < old.key.len() && old.key[a] == key {
-                contact.normal_impulse = scale * old.normal[a];
-                contact.tangent_impulse = scale * old.tangent[a];
+            if let Ok(a) = old.by_key.binary_search_by_key(&key, |entry| entry.0) {
+                contact.normal_impulse = scale * old.by_key[a].1;
+                contact.tangent_impulse = scale * old.by_key[a].2;
             }
         }
     }

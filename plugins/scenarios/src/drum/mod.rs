@@ -232,6 +232,7 @@ impl Scenario for Drum {
             scene.grains.len(),
             self.omega,
             p.radius,
+            g,
             p.corotation_tolerance,
         );
         Ok(())

@@ -1,21 +1,23 @@
 //! Regime of a rotating drum from measured quantities (ORACLES.md §2):
-//! - `co_rotating`: fraction of grains that have moved with the drum's rigid rotation,
-//!   within a tolerance, for at least one whole turn;
-//! - `free_flight`: fraction of grains without any active contact, averaged over the
-//!   output interval;
-//! - `flowing_min`: smallest fraction, over the interval, of grains not co-rotating at
-//!   that instant (zero when the bed comes to rest in the drum's frame between
-//!   avalanches: slumping);
+//! - `co_rotating`: fraction of grains whose angle about the drum's centre advanced by
+//!   one turn, within `tolerance`, over the last whole turn of the drum (a centrifuged
+//!   grain does; a grain circulating in a bed does not);
+//! - `free_flight`: fraction of grains that have had no active contact for longer than
+//!   the time to fall R/8 from rest, √(R / 4g) (a ballistic flight, not the short gaps
+//!   between collisions of a flowing layer), averaged over the output interval;
+//! - `flowing_min`: smallest fraction, over the interval, of grains whose velocity
+//!   differs from the drum's rigid rotation by more than `tolerance` ω R (zero when the
+//!   bed comes to rest in the drum's frame between avalanches: slumping);
 //! - `angle_of_repose`: angle from the vertical of the bed's centroid seen from the
-//!   drum's centre, which for a flat free surface equals its slope.
+//!   drum's centre, which for a flat free surface equals the surface's slope.
 
 use sablier_framework::model::perp;
-use sablier_framework::{ContactReport, Observation, State};
+use sablier_framework::{ContactReport, Observation, State, Vec2};
 
-/// Co-rotation over a turn above which the drum centrifuges.
-const CENTRIFUGING_FRACTION: f64 = 0.9;
-/// Mean fraction of grains in free flight above which the drum cataracts.
-const CATARACTING_FREE_FLIGHT: f64 = 0.02;
+/// Fraction of grains turning with the drum above which it centrifuges.
+const CENTRIFUGING_FRACTION: f64 = 0.8;
+/// Mean fraction of grains in ballistic flight above which the drum cataracts.
+const CATARACTING_FREE_FLIGHT: f64 = 0.01;
 /// A bed whose flowing fraction drops below this between avalanches slumps.
 const SLUMPING_FLOWING: f64 = 0.005;
 
@@ -25,14 +27,20 @@ pub struct RegimeMeter {
     radius: f64,
     tolerance: f64,
     period: f64,
-    streak: Vec<f64>,
+    flight_time: f64,
+    /// Unwrapped angle of each grain about the centre, advanced since the turn began.
+    turn_angle: Vec<f64>,
+    /// Whether each grain turned with the drum over the last completed turn.
+    turned_with_drum: Vec<bool>,
+    turn_elapsed: f64,
+    flight: Vec<f64>,
     interval: f64,
     free_flight_time: f64,
     flowing_min: f64,
 }
 
 impl RegimeMeter {
-    pub fn new(grains: usize, omega: f64, radius: f64, tolerance: f64) -> Self {
+    pub fn new(grains: usize, omega: f64, radius: f64, gravity: f64, tolerance: f64) -> Self {
         RegimeMeter {
             omega,
             radius,
@@ -42,7 +50,11 @@ impl RegimeMeter {
             } else {
                 f64::INFINITY
             },
-            streak: vec![0.0; grains],
+            flight_time: (radius / (4.0 * gravity)).sqrt(),
+            turn_angle: vec![0.0; grains],
+            turned_with_drum: vec![false; grains],
+            turn_elapsed: 0.0,
+            flight: vec![0.0; grains],
             interval: 0.0,
             free_flight_time: 0.0,
             flowing_min: 1.0,
@@ -71,16 +83,30 @@ impl RegimeMeter {
                 continue;
             }
             active += 1;
-            let rigid = self.omega * perp(g.position[i]);
-            if (g.velocity[i] - rigid).norm() <= bound {
-                self.streak[i] += dt;
-            } else {
-                self.streak[i] = 0.0;
+            let x = g.position[i];
+            // dθ = (x × v) / |x|² dt about the centre.
+            self.turn_angle[i] +=
+                dt * (x.x * g.velocity[i].y - x.y * g.velocity[i].x) / x.norm_squared().max(1e-300);
+            if (g.velocity[i] - self.omega * perp(x)).norm() > bound {
                 flowing += 1;
             }
             if report.contacts_per_grain.get(i).copied().unwrap_or(0) == 0 {
-                free += 1;
+                self.flight[i] += dt;
+                if self.flight[i] >= self.flight_time {
+                    free += 1;
+                }
+            } else {
+                self.flight[i] = 0.0;
             }
+        }
+        self.turn_elapsed += dt;
+        if self.turn_elapsed >= self.period {
+            let expected = self.omega * self.turn_elapsed;
+            for (turned, angle) in self.turned_with_drum.iter_mut().zip(&mut self.turn_angle) {
+                *turned = (*angle - expected).abs() <= self.tolerance * expected.abs();
+                *angle = 0.0;
+            }
+            self.turn_elapsed = 0.0;
         }
         if active == 0 {
             return;
@@ -92,13 +118,9 @@ impl RegimeMeter {
 
     pub fn observe(&mut self, state: &State, values: &mut Vec<Observation>) {
         let g = &state.grains;
-        let active: Vec<usize> = (0..g.len()).filter(|&i| !g.lost[i]).collect();
-        let count = active.len().max(1) as f64;
-        let co_rotating = active
-            .iter()
-            .filter(|&&i| self.streak[i] >= self.period)
-            .count() as f64
-            / count;
+        let active = || (0..g.len()).filter(|&i| !g.lost[i]);
+        let count = active().count().max(1) as f64;
+        let co_rotating = active().filter(|&i| self.turned_with_drum[i]).count() as f64 / count;
         let free_flight = if self.interval > 0.0 {
             self.free_flight_time / self.interval
         } else {
@@ -109,11 +131,7 @@ impl RegimeMeter {
         } else {
             1.0
         };
-        let centroid = active
-            .iter()
-            .map(|&i| g.position[i])
-            .sum::<sablier_framework::Vec2>()
-            / count;
+        let centroid = active().map(|i| g.position[i]).sum::<Vec2>() / count;
         // Counter-clockwise rotation lifts the bed on the +x side: the angle is positive.
         let angle = centroid.x.atan2(-centroid.y).to_degrees() * self.omega.signum();
         let (code, regime) = if self.interval == 0.0 {

@@ -1,0 +1,124 @@
+//! Single-contact solves against hand-derived impulses.
+
+use sablier_framework::model::{
+    GrainSpec, Grains, InertiaModel, Materials, Wall, WallMotion, WallShape,
+};
+use sablier_framework::{ContactProblem, ContactReport, ContactSolver, Vec2};
+use sablier_nscd::{Nscd, NscdSettings};
+
+fn solver() -> Nscd {
+    Nscd::new(NscdSettings {
+        tolerance: 1e-12,
+        max_iterations: 100,
+        relaxation: 1.0,
+        warm_start: false,
+    })
+}
+
+fn one_grain(velocity: Vec2, materials: &mut Materials) -> Grains {
+    let mut grains = Grains::default();
+    let material = materials.intern("grain");
+    let spec = GrainSpec {
+        position: Vec2::new(0.0, 0.01),
+        velocity,
+        omega: 0.0,
+        radius: 0.01,
+        density: 1000.0,
+        material: "grain".into(),
+        fixed: false,
+    };
+    grains.push(&spec, material, InertiaModel::Disk);
+    grains
+}
+
+fn belt(speed: f64, materials: &mut Materials) -> Wall {
+    Wall {
+        name: "belt".into(),
+        shape: WallShape::Segment {
+            from: Vec2::new(-1.0, 0.0),
+            to: Vec2::new(1.0, 0.0),
+        },
+        material: materials.intern("belt"),
+        motion: WallMotion {
+            velocity: Vec2::new(speed, 0.0),
+            angular_velocity: 0.0,
+            pivot: Vec2::zeros(),
+        },
+    }
+}
+
+/// A grain pressed onto a belt moving at V sticks to it: the contact point moves at V.
+/// For a disk (a = 1/2) from rest, p_t = m V a / (1 + a): v = V/3, and the friction
+/// force at the bottom spins the grain counter-clockwise, ω r = +2V/3.
+#[test]
+fn moving_wall_drags_a_sticking_grain() {
+    let mut materials = Materials::default();
+    let mut grains = one_grain(Vec2::new(0.0, -0.1), &mut materials);
+    let walls = [belt(0.3, &mut materials)];
+    materials.set_friction("grain", "belt", 10.0);
+    let mut report = ContactReport::default();
+    solver().solve(
+        ContactProblem {
+            grains: &mut grains,
+            walls: &walls,
+            materials: &materials,
+            dt: 1e-3,
+            alert_distance: 0.01,
+        },
+        &mut report,
+    );
+    let (v, omega_r) = (grains.velocity[0], grains.omega[0] * 0.01);
+    assert!(v.y.abs() < 1e-15, "normal velocity cancelled: {}", v.y);
+    assert!((v.x - 0.1).abs() < 1e-12, "v = {}", v.x);
+    assert!((omega_r - 0.2).abs() < 1e-12, "ω r = {omega_r}");
+    // The contact point (the bottom of the grain) moves with the belt: v + ω ẑ × (−r ŷ).
+    assert!((v.x + omega_r - 0.3).abs() < 1e-12);
+    // The grain pushes the belt down and drags it back.
+    let m = 1000.0 * std::f64::consts::PI * 1e-4;
+    assert!((report.wall_impulse[0] - Vec2::new(-m * 0.1, -m * 0.1)).norm() < 1e-12);
+}
+
+/// Two equal grains approaching head-on stop (perfectly inelastic), and a sliding
+/// contact carries μ p_n, not μ δv_n.
+#[test]
+fn head_on_grains_stop_and_sliding_impulse_is_mu_pn() {
+    let mut materials = Materials::default();
+    let mut grains = Grains::default();
+    let material = materials.intern("grain");
+    materials.set_friction("grain", "grain", 0.1);
+    for (x, vx, vy) in [(-0.01, 1.0, 0.5), (0.01, -1.0, -0.5)] {
+        let spec = GrainSpec {
+            position: Vec2::new(x, 0.0),
+            velocity: Vec2::new(vx, vy),
+            omega: 0.0,
+            radius: 0.01,
+            density: 1000.0,
+            material: "grain".into(),
+            fixed: false,
+        };
+        grains.push(&spec, material, InertiaModel::Sphere);
+    }
+    let mut report = ContactReport::default();
+    solver().solve(
+        ContactProblem {
+            grains: &mut grains,
+            walls: &[],
+            materials: &materials,
+            dt: 1e-3,
+            alert_distance: 0.01,
+        },
+        &mut report,
+    );
+    // p_n = m_i m_j / (m_i + m_j) · 2 = m; sliding p_t = μ m reduces each v_y by μ.
+    assert!(grains.velocity[0].x.abs() < 1e-12 && grains.velocity[1].x.abs() < 1e-12);
+    assert!(
+        (grains.velocity[0].y - 0.4).abs() < 1e-12,
+        "v_y = {}",
+        grains.velocity[0].y
+    );
+    assert!((grains.velocity[1].y + 0.4).abs() < 1e-12);
+    // Spin-up −r Δp_t / I on both grains (same sign: they roll against each other).
+    let spin = -0.01 * 0.1 * grains.mass[0] * grains.inv_inertia[0];
+    assert!((grains.omega[0] - grains.omega[1]).abs() < 1e-12);
+    assert!((grains.omega[0].abs() - spin.abs()).abs() < 1e-9);
+}
