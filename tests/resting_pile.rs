@@ -14,8 +14,8 @@ fn resting_pile_stays_at_rest() {
     let times = series.numbers("t");
     let energy = series.numbers("kinetic_energy");
     let penetration = series.numbers("max_penetration");
-    // Total mass: 300 grains of ρ = 2500, r ≈ 2.5 mm (per unit depth).
-    let mass = 300.0 * 2500.0 * std::f64::consts::PI * 2.5e-3f64.powi(2);
+    let (_, scene) = sablier::load_case(&case("box_pile.toml"), &[]).unwrap();
+    let mass: f64 = scene.state.grains.mass.iter().sum();
     // Velocities within ten times the velocity the tolerance leaves, tol / dt.
     let bound = 0.5 * mass * (10.0 * tolerance / dt).powi(2);
     let peak = energy.iter().copied().fold(0.0, f64::max);
@@ -35,11 +35,18 @@ fn resting_pile_stays_at_rest() {
             "t = {t}: overlap {p:e} m above the tolerance {tolerance:e} m"
         );
     }
-    // The floor carries the weight less what the side walls carry by friction.
+    // At rest the walls together carry the weight (momentum balance), averaged over the
+    // last output interval.
     let weight = mass * 9.81;
-    let floor = -series.numbers("wall.floor.fy").last().copied().unwrap();
+    let last = |name: &str| series.numbers(name).last().copied().unwrap();
+    let carried = -(last("wall.floor.fy") + last("wall.left.fy") + last("wall.right.fy"));
     assert!(
-        floor > 0.9 * weight && floor < 1.05 * weight,
-        "floor carries {floor} N of {weight} N"
+        (carried - weight).abs() < 0.01 * weight,
+        "walls carry {carried} N of {weight} N"
+    );
+    let sideways = last("wall.floor.fx") + last("wall.left.fx") + last("wall.right.fx");
+    assert!(
+        sideways.abs() < 0.01 * weight,
+        "net horizontal force {sideways} N"
     );
 }

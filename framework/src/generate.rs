@@ -37,6 +37,17 @@ pub fn hex_lattice(
     sites
 }
 
+/// Moves each site by a random offset of length at most `amplitude`, in place. Lattice
+/// sites `amplitude` apart from overlap stay disjoint; the jitter breaks the crystal
+/// whose simultaneous impacts make Gauss–Seidel converge slowly.
+pub fn jitter(sites: &mut [Vec2], amplitude: f64, rng: &mut SplitMix64) {
+    for site in sites {
+        let length = amplitude * rng.uniform();
+        let angle = std::f64::consts::TAU * rng.uniform();
+        *site += length * Vec2::new(angle.cos(), angle.sin());
+    }
+}
+
 /// The grains of one `[[generate]]` entry; `key` is its path for errors.
 pub fn generate(entry: &GenerateEntry, key: &str) -> Result<Vec<GrainSpec>, InputError> {
     let err = |field: &str, m: String| InputError::at(format!("{key}.{field}"), m);
@@ -76,8 +87,8 @@ pub fn generate(entry: &GenerateEntry, key: &str) -> Result<Vec<GrainSpec>, Inpu
     let sites = match entry.packing {
         Packing::Lattice => {
             let spacing = 2.0 * r_bound * (1.0 + entry.gap);
-            let margin = Vec2::repeat(r_bound);
-            let sites = hex_lattice(
+            let margin = Vec2::repeat(r_bound * (1.0 + entry.gap));
+            let mut sites = hex_lattice(
                 min + margin,
                 max - margin,
                 spacing,
@@ -95,6 +106,8 @@ pub fn generate(entry: &GenerateEntry, key: &str) -> Result<Vec<GrainSpec>, Inpu
                     ),
                 ));
             }
+            // Half the clearance each way keeps neighbours apart and inside the region.
+            jitter(&mut sites, 0.5 * (spacing - 2.0 * r_bound), &mut rng);
             sites
         }
         Packing::Random => {

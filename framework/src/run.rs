@@ -111,6 +111,7 @@ pub fn run(
         let _ = write_frame(sim, &mut ws, &mut outputs, &mut interval);
     }
     stats.retried_steps = ws.retries;
+    stats.rejected_updates = ws.rejected_updates;
     if sim.state.steps > 0 {
         stats.mean_contacts /= sim.state.steps as f64;
         stats.mean_iterations /= sim.state.steps as f64;

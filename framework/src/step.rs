@@ -30,6 +30,8 @@ pub struct StepWorkspace {
     pub times: StageTimes,
     /// Steps retried with a smaller dt.
     pub retries: u64,
+    /// Contact updates of rejected attempts (their time is in `times.contact`).
+    pub rejected_updates: u64,
 }
 
 /// Why a step attempt was rejected.
@@ -80,6 +82,7 @@ pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, dt_limit: f64) -> Resu
             Err(rejection) if retries < sim.settings.max_step_retries => {
                 retries += 1;
                 ws.retries += 1;
+                ws.rejected_updates += ws.report.updates;
                 dt = match rejection {
                     Rejection::NotConverged => 0.5 * dt,
                     Rejection::TooFast { max_speed } => (0.5 * dt)

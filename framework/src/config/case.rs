@@ -129,7 +129,8 @@ pub struct GrainEntry {
 #[derive(Debug, Clone, Copy, Deserialize, PartialEq)]
 #[serde(rename_all = "lowercase")]
 pub enum Packing {
-    /// Hexagonal lattice, spacing 2 r_max (1 + `gap`), filled from the bottom row up.
+    /// Hexagonal lattice, spacing 2 r_max (1 + `gap`), filled from the bottom row up,
+    /// each site moved at random by at most half the clearance.
     Lattice,
     /// Random sequential addition, deterministic for a given seed.
     Random,

@@ -16,7 +16,10 @@ pub struct SolverStatistics {
     /// Mean iterations per step, in equivalent sweeps.
     pub mean_iterations: f64,
     pub max_iterations: f64,
+    /// Single-contact updates of accepted steps.
     pub contact_updates: u64,
+    /// Single-contact updates of attempts rejected and retried with a smaller dt.
+    pub rejected_updates: u64,
     /// Largest final residual of any accepted step (m).
     pub max_residual: f64,
     pub tolerance: f64,

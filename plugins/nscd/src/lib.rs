@@ -10,7 +10,7 @@ use sablier_framework::config::plugin_params;
 use sablier_framework::registry::ContactSetup;
 use sablier_framework::{ContactSolver, InputError, Registry};
 
-pub use params::{DEFAULT_TOLERANCE_FRACTION, NscdParams, NscdSettings};
+pub use params::{Convergence, DEFAULT_TOLERANCE_FRACTION, NscdParams, NscdSettings};
 pub use solver::Nscd;
 
 /// Builds the solver from its `[contact]` section.
@@ -42,6 +42,7 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
         max_iterations: params.max_iterations,
         relaxation: params.relaxation,
         warm_start: params.warm_start,
+        convergence: params.convergence,
     })))
 }
 

@@ -22,6 +22,22 @@ pub struct NscdParams {
     /// Default: false.
     #[serde(default)]
     pub warm_start: bool,
+    /// When a solve has converged. Default: `verified`.
+    #[serde(default)]
+    pub convergence: Convergence,
+}
+
+/// When the worklist stops.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Convergence {
+    /// The worklist is empty and, at the final velocities, no contact's local solve
+    /// would correct more than the tolerance (so no overlap grows beyond it).
+    #[default]
+    Verified,
+    /// The worklist is empty: the last update of every contact corrected less than the
+    /// tolerance (MigFlow's criterion). The residual reported is still the verified one.
+    Local,
 }
 
 fn default_max_iterations() -> u32 {
@@ -39,6 +55,7 @@ pub struct NscdSettings {
     pub max_iterations: u32,
     pub relaxation: f64,
     pub warm_start: bool,
+    pub convergence: Convergence,
 }
 
 /// Default tolerance as a fraction of the smallest radius.

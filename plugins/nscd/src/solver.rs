@@ -21,7 +21,7 @@ use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
 use crate::contacts::{Contact, ContactSet, SolverBody, WALL_FLAG, load_bodies, store_bodies};
-use crate::params::NscdSettings;
+use crate::params::{Convergence, NscdSettings};
 use crate::warm::WarmStart;
 
 pub struct Nscd {
@@ -147,8 +147,8 @@ impl Nscd {
     }
 
     /// Sweeps until no contact is listed or the iteration cap is reached; returns the
-    /// number of sweeps and of updates.
-    fn iterate(&mut self, frictionless: bool) -> (u32, u64) {
+    /// number of sweeps, of updates, and whether it converged.
+    fn iterate(&mut self, frictionless: bool) -> (u32, u64, bool) {
         let count = self.set.len();
         let static_body = (self.bodies.len() - 1) as u32;
         let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
@@ -179,11 +179,12 @@ impl Nscd {
                     self.relist(c, static_body);
                 }
             }
-            if !any && self.verify(frictionless) {
-                return (sweep + 1, updates);
+            let local = self.settings.convergence == Convergence::Local;
+            if !any && (local || self.verify(frictionless)) {
+                return (sweep + 1, updates, true);
             }
         }
-        (self.settings.max_iterations, updates)
+        (self.settings.max_iterations, updates, false)
     }
 
     /// Evaluates every contact's local correction at the final velocities (without
@@ -254,12 +255,16 @@ impl ContactSolver for Nscd {
             self.listed.resize(count, true);
             self.last_correction.clear();
             self.last_correction.resize(count, f64::INFINITY);
-            let (sweeps, updates) = self.iterate(problem.materials.frictionless());
+            let frictionless = problem.materials.frictionless();
+            let (sweeps, updates, converged) = self.iterate(frictionless);
+            if self.settings.convergence == Convergence::Local {
+                // The honest residual at the final velocities, whatever stopped the loop.
+                self.verify(frictionless);
+            }
             report.updates = updates;
             report.iterations = sweeps as f64;
             report.residual = self.last_correction.iter().copied().fold(0.0, f64::max);
-            report.converged =
-                !self.listed.iter().any(|l| *l) && report.residual <= self.settings.tolerance;
+            report.converged = converged;
         }
         self.finish(grains, report);
         if self.settings.warm_start {

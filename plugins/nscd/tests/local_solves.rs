@@ -4,7 +4,7 @@ use sablier_framework::model::{
     GrainSpec, Grains, InertiaModel, Materials, Wall, WallMotion, WallShape,
 };
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver, Vec2};
-use sablier_nscd::{Nscd, NscdSettings};
+use sablier_nscd::{Convergence, Nscd, NscdSettings};
 
 fn solver() -> Nscd {
     Nscd::new(NscdSettings {
@@ -12,6 +12,7 @@ fn solver() -> Nscd {
         max_iterations: 100,
         relaxation: 1.0,
         warm_start: false,
+        convergence: Convergence::Verified,
     })
 }
 

@@ -7,7 +7,7 @@ mod regime;
 use serde::Deserialize;
 
 use sablier_framework::config::plugin_params;
-use sablier_framework::generate::hex_lattice;
+use sablier_framework::generate::{hex_lattice, jitter};
 use sablier_framework::model::{CircleSide, GrainSpec, WallMotion, WallShape};
 use sablier_framework::rng::SplitMix64;
 use sablier_framework::{
@@ -198,7 +198,7 @@ impl Scenario for Drum {
         let spacing = 2.0 * r_bound * (1.0 + p.gap);
         let inner = p.radius - r_bound * (1.0 + p.gap);
         let surface = fill_height(p.fill) * p.radius;
-        let sites = hex_lattice(
+        let mut sites = hex_lattice(
             Vec2::repeat(-inner),
             Vec2::new(inner, surface.min(inner)),
             spacing,
@@ -206,6 +206,7 @@ impl Scenario for Drum {
             usize::MAX,
         );
         let mut rng = SplitMix64::new(p.seed);
+        jitter(&mut sites, 0.5 * (spacing - 2.0 * r_bound), &mut rng);
         scene
             .grains
             .extend(sites.into_iter().map(|position| GrainSpec {
