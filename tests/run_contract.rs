@@ -1,0 +1,81 @@
+//! Run-level contracts: the same case gives the same bits, and a run that cannot go on
+//! stops with a clear message, exit code 1, and readable outputs.
+
+mod common;
+
+use std::process::Command;
+
+use common::{case, scratch};
+
+fn sablier(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sablier"))
+        .args(args)
+        .output()
+        .expect("sablier runs")
+}
+
+#[test]
+fn same_case_gives_the_same_bits() {
+    let pile = case("box_pile.toml");
+    let mut outputs = Vec::new();
+    for label in ["determinism_a", "determinism_b"] {
+        let out = scratch(label);
+        let status = sablier(&[
+            "run",
+            pile.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "case.end_time=0.3",
+            "-q",
+        ]);
+        assert!(
+            status.status.success(),
+            "{}",
+            String::from_utf8_lossy(&status.stderr)
+        );
+        let series = std::fs::read(out.join("series.csv")).unwrap();
+        let last_frame = std::fs::read(out.join("grains_00006.vtu")).unwrap();
+        outputs.push((series, last_frame));
+    }
+    assert!(outputs[0] == outputs[1], "two runs of the same case differ");
+}
+
+#[test]
+fn unconverged_contact_solve_stops_the_run_readably() {
+    let pile = case("box_pile.toml");
+    let out = scratch("not_converged");
+    let result = sablier(&[
+        "run",
+        pile.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "contact.max_iterations=1",
+        "--set",
+        "case.max_step_retries=2",
+    ]);
+    assert_eq!(result.status.code(), Some(1));
+    let stderr = String::from_utf8_lossy(&result.stderr);
+    assert!(
+        stderr.contains("did not converge") && stderr.contains("after 2 retries"),
+        "{stderr}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert!(
+        summary["error"]
+            .as_str()
+            .unwrap()
+            .contains("did not converge")
+    );
+    // series.csv holds the header, the initial row and the last accepted state; the
+    // ParaView collection lists every frame written.
+    let series = common::Series::read(&out.join("series.csv"));
+    assert!(series.rows.len() >= 2);
+    assert!(series.rows.iter().all(|r| r.len() == series.header.len()));
+    let pvd = std::fs::read_to_string(out.join("grains.pvd")).unwrap();
+    assert!(pvd.trim_end().ends_with("</VTKFile>"));
+    assert_eq!(pvd.matches("<DataSet").count(), series.rows.len());
+}
