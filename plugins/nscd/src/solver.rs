@@ -13,9 +13,10 @@
 //! ω_i changes by −r_i Δp_t / I_i (the printed one divides by r_j).
 //!
 //! The worklist: a contact is solved again while an update of a contact it shares a
-//! grain with corrected the relative displacement by more than the tolerance. Sweeps
-//! visit the listed contacts in key order, alternating direction (symmetric
-//! Gauss–Seidel), which is deterministic and cache friendly.
+//! grain with corrected the relative displacement by more than the tolerance (tracked
+//! by stamps on bodies and contacts, so no adjacency list is built). Sweeps visit the
+//! listed contacts in the set's order, alternating direction (symmetric Gauss–Seidel),
+//! which is deterministic and cache friendly.
 
 use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
@@ -28,11 +29,11 @@ pub struct Nscd {
     settings: NscdSettings,
     set: ContactSet,
     bodies: Vec<SolverBody>,
-    /// CSR adjacency: the contacts of each grain.
-    adjacency_start: Vec<u32>,
-    adjacency: Vec<u32>,
-    fill: Vec<u32>,
-    listed: Vec<bool>,
+    /// Update count at which each body last received a correction above the tolerance.
+    body_stamp: Vec<u64>,
+    /// Update count at which each contact was last solved; a contact is listed while
+    /// one of its bodies changed since.
+    contact_stamp: Vec<u64>,
     last_correction: Vec<f64>,
     warm: WarmStart,
 }
@@ -98,51 +99,10 @@ impl Nscd {
             settings,
             set: ContactSet::default(),
             bodies: Vec::new(),
-            adjacency_start: Vec::new(),
-            adjacency: Vec::new(),
-            fill: Vec::new(),
-            listed: Vec::new(),
+            body_stamp: Vec::new(),
+            contact_stamp: Vec::new(),
             last_correction: Vec::new(),
             warm: WarmStart::default(),
-        }
-    }
-
-    fn build_adjacency(&mut self, grains: usize) {
-        let contacts = &self.set.contacts;
-        let start = &mut self.adjacency_start;
-        start.clear();
-        start.resize(grains + 2, 0);
-        for c in contacts {
-            start[c.i as usize + 1] += 1;
-            start[c.j as usize + 1] += 1;
-        }
-        for g in 0..=grains {
-            start[g + 1] += start[g];
-        }
-        self.adjacency.clear();
-        self.adjacency.resize(2 * contacts.len(), 0);
-        self.fill.clone_from(start);
-        for (k, c) in contacts.iter().enumerate() {
-            for body in [c.i as usize, c.j as usize] {
-                self.adjacency[self.fill[body] as usize] = k as u32;
-                self.fill[body] += 1;
-            }
-        }
-    }
-
-    /// Lists again every contact of the two bodies of `c` (not the static body).
-    fn relist(&mut self, c: Contact, static_body: u32) {
-        for body in [c.i, c.j] {
-            if body == static_body {
-                continue;
-            }
-            let (a, b) = (
-                self.adjacency_start[body as usize],
-                self.adjacency_start[body as usize + 1],
-            );
-            for &other in &self.adjacency[a as usize..b as usize] {
-                self.listed[other as usize] = true;
-            }
         }
     }
 
@@ -150,8 +110,15 @@ impl Nscd {
     /// number of sweeps, of updates, and whether it converged.
     fn iterate(&mut self, frictionless: bool) -> (u32, u64, bool) {
         let count = self.set.len();
-        let static_body = (self.bodies.len() - 1) as u32;
+        let static_body = self.bodies.len() - 1;
         let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
+        // Every body "changed" at count 1, every contact was solved at 0: all listed.
+        self.body_stamp.clear();
+        self.body_stamp.resize(self.bodies.len(), 1);
+        self.body_stamp[static_body] = 0;
+        self.contact_stamp.clear();
+        self.contact_stamp.resize(count, 0);
+        let mut clock = 1u64;
         let mut updates = 0u64;
         for sweep in 0..self.settings.max_iterations {
             let mut any = false;
@@ -161,22 +128,24 @@ impl Nscd {
                 } else {
                     count - 1 - step
                 };
-                if !self.listed[k] {
+                let c = &mut self.set.contacts[k];
+                let (i, j) = (c.i as usize, c.j as usize);
+                if self.body_stamp[i].max(self.body_stamp[j]) <= self.contact_stamp[k] {
                     continue;
                 }
-                self.listed[k] = false;
-                let correction = update(
-                    &mut self.bodies,
-                    &mut self.set.contacts[k],
-                    relaxation,
-                    frictionless,
-                );
-                self.last_correction[k] = correction;
+                clock += 1;
                 updates += 1;
+                self.contact_stamp[k] = clock;
+                let correction = update(&mut self.bodies, c, relaxation, frictionless);
+                self.last_correction[k] = correction;
                 if correction > tolerance {
+                    // Stamped after the contact itself, which is therefore solved again.
                     any = true;
-                    let c = self.set.contacts[k];
-                    self.relist(c, static_body);
+                    clock += 1;
+                    self.body_stamp[i] = clock;
+                    if j != static_body {
+                        self.body_stamp[j] = clock;
+                    }
                 }
             }
             let local = self.settings.convergence == Convergence::Local;
@@ -197,7 +166,7 @@ impl Nscd {
             let residual = correction(c, dpn, dpt);
             self.last_correction[k] = residual;
             if residual > tolerance {
-                self.listed[k] = true;
+                self.contact_stamp[k] = 0;
                 converged = false;
             }
         }
@@ -242,7 +211,6 @@ impl ContactSolver for Nscd {
         let count = self.set.len();
         report.contacts = count;
         if count > 0 {
-            self.build_adjacency(grains.len());
             if self.settings.warm_start {
                 self.warm.load(&mut self.set, problem.dt);
                 for c in &self.set.contacts {
@@ -251,8 +219,6 @@ impl ContactSolver for Nscd {
                     }
                 }
             }
-            self.listed.clear();
-            self.listed.resize(count, true);
             self.last_correction.clear();
             self.last_correction.resize(count, f64::INFINITY);
             let frictionless = problem.materials.frictionless();
