@@ -79,3 +79,31 @@ fn unconverged_contact_solve_stops_the_run_readably() {
     assert!(pvd.trim_end().ends_with("</VTKFile>"));
     assert_eq!(pvd.matches("<DataSet").count(), series.rows.len());
 }
+
+#[test]
+fn step_log_has_one_row_per_accepted_step() {
+    let out = scratch("step_log");
+    let plane = case("inclined_plane.toml");
+    let result = sablier(&[
+        "run",
+        plane.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "case.end_time=0.5",
+        "--set",
+        "case.step_log=true",
+        "-q",
+    ]);
+    assert!(result.status.success());
+    let steps = common::Series::read(&out.join("steps.csv"));
+    let series = common::Series::read(&out.join("series.csv"));
+    assert_eq!(
+        steps.rows.len() as f64,
+        *series.numbers("steps").last().unwrap()
+    );
+    let dt_sum: f64 = steps.numbers("dt").iter().sum();
+    assert!((dt_sum - 0.5).abs() < 1e-12, "steps add up to {dt_sum} s");
+    // The tolerance is 1e-4 of the radius, 1e-6 m.
+    assert!(steps.numbers("residual").iter().all(|r| *r <= 1e-6));
+}

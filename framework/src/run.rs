@@ -34,6 +34,7 @@ struct Interval {
 
 struct Outputs {
     series: SeriesWriter,
+    steps: Option<SeriesWriter>,
     grains_pvd: Option<PvdCollection>,
     walls_pvd: Option<PvdCollection>,
     grid: CellGrid,
@@ -82,6 +83,13 @@ pub fn run(
     let names = column_names(sim);
     let mut outputs = Outputs {
         series: SeriesWriter::create(&out_dir.join("series.csv"), &names)?,
+        steps: match sim.settings.step_log {
+            true => Some(SeriesWriter::create(
+                &out_dir.join("steps.csv"),
+                &step_columns(),
+            )?),
+            false => None,
+        },
         grains_pvd: sim
             .settings
             .vtk
@@ -175,6 +183,9 @@ fn run_loop(
                 sim.state.time = target;
             }
             accumulate(interval, stats, ws, dt);
+            if let Some(log) = outputs.steps.as_mut() {
+                log_step(log, sim, ws, dt)?;
+            }
         }
         write_frame(sim, ws, outputs, interval)?;
         progress(Progress {
@@ -184,6 +195,41 @@ fn run_loop(
         });
     }
     Ok(())
+}
+
+fn step_columns() -> Vec<String> {
+    [
+        "t",
+        "dt",
+        "contacts",
+        "active_contacts",
+        "iterations",
+        "updates",
+        "residual",
+        "retries",
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+fn log_step(
+    log: &mut SeriesWriter,
+    sim: &Simulation,
+    ws: &StepWorkspace,
+    dt: f64,
+) -> Result<(), RunError> {
+    let r = &ws.report;
+    let row = [
+        sim.state.time,
+        dt,
+        r.contacts as f64,
+        r.active_contacts as f64,
+        r.iterations,
+        r.updates as f64,
+        r.residual,
+        ws.retries as f64,
+    ];
+    log.row(&row.map(Observation::Number))
 }
 
 fn accumulate(interval: &mut Interval, stats: &mut SolverStatistics, ws: &StepWorkspace, dt: f64) {

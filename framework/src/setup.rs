@@ -47,6 +47,7 @@ pub struct RunSettings {
     pub output_every: f64,
     pub max_step_retries: u32,
     pub vtk: bool,
+    pub step_log: bool,
 }
 
 /// Names of the chosen plugins, for the summary.
@@ -117,6 +118,7 @@ fn assemble(case: CaseFile, registry: &Registry) -> Result<Simulation, InputErro
         output_every: positive(section.output_every, "case.output_every")?,
         max_step_retries: section.max_step_retries,
         vtk: section.vtk,
+        step_log: section.step_log,
     };
     let mut scenario_table = case.scenario.clone().unwrap_or_default();
     let scenario_name = plugin_name(&mut scenario_table, "scenario", "kind", Some("scene"))?;

@@ -61,6 +61,10 @@ pub struct CaseSection {
     /// Write ParaView frames. Default: true.
     #[serde(default = "default_true")]
     pub vtk: bool,
+    /// Write `steps.csv`: one row per accepted step with its dt, contacts, iterations
+    /// and residual. Default: false.
+    #[serde(default)]
+    pub step_log: bool,
 }
 
 fn default_inertia() -> InertiaModel {
