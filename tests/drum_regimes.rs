@@ -7,8 +7,9 @@ mod common;
 
 use common::{case, run};
 
-/// Regimes of the rows at t ≥ `settled`, after running to `end` at `froude`.
-fn regimes(froude: f64, end: f64, settled: f64) -> Vec<String> {
+/// Regimes and overlaps of the rows at t ≥ `settled`, after running to `end` at
+/// `froude`, and the contact tolerance.
+fn settled_rows(froude: f64, end: f64, settled: f64) -> (Vec<String>, Vec<f64>, f64) {
     let (summary, series, _) = run(
         &case("rotating_drum.toml"),
         &[
@@ -23,13 +24,26 @@ fn regimes(froude: f64, end: f64, settled: f64) -> Vec<String> {
     );
     assert_eq!(summary.grains_lost, 0, "no grain leaves the drum");
     let times = series.numbers("t");
-    series
+    let keep = |t: &f64| *t >= settled - 1e-9;
+    let regimes = series
         .texts("regime")
         .into_iter()
-        .zip(times)
-        .filter(|(_, t)| *t >= settled - 1e-9)
+        .zip(&times)
+        .filter(|(_, t)| keep(t))
         .map(|(r, _)| r)
-        .collect()
+        .collect();
+    let overlaps = series
+        .numbers("max_penetration")
+        .into_iter()
+        .zip(&times)
+        .filter(|(_, t)| keep(t))
+        .map(|(p, _)| p)
+        .collect();
+    (regimes, overlaps, summary.solver.tolerance)
+}
+
+fn regimes(froude: f64, end: f64, settled: f64) -> Vec<String> {
+    settled_rows(froude, end, settled).0
 }
 
 #[test]
@@ -50,11 +64,18 @@ fn drum_at_fr_0_8_cataracts() {
     );
 }
 
+/// The centrifuged ring turns with the wall without sinking into it: the concave
+/// wall's drift v_t² dt² / (2R) per step (1e-5 m here, 30 times the tolerance) is
+/// part of the contact's gap.
 #[test]
 fn drum_at_fr_2_centrifuges() {
-    let observed = regimes(2.0, 2.5, 2.0);
+    let (observed, overlaps, tolerance) = settled_rows(2.0, 2.5, 2.0);
     assert!(
         observed.iter().all(|r| r == "centrifuging"),
         "Fr = 2: {observed:?}"
+    );
+    assert!(
+        overlaps.iter().all(|p| *p <= tolerance),
+        "overlaps {overlaps:?} above {tolerance:e} m"
     );
 }

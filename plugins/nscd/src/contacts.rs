@@ -4,7 +4,7 @@
 
 use sablier_framework::Vec2;
 use sablier_framework::broadphase::CellGrid;
-use sablier_framework::model::{Grains, Materials, Wall, perp};
+use sablier_framework::model::{CircleSide, Grains, Materials, Wall, WallShape, perp};
 
 /// Marks a wall contact's key; wall keys sort after every grain–grain key.
 pub const WALL_FLAG: u64 = 1 << 63;
@@ -76,6 +76,32 @@ pub fn store_bodies(bodies: &[SolverBody], grains: &mut Grains) {
     }
 }
 
+/// How much farther into a concave wall (the inside of a circle) a grain drifts in one
+/// step than the linearised gap says: moving straight at velocity v from distance d to
+/// the centre, it ends at √((d + v_n dt)² + (v_t dt)²) ≈ d + v_n dt + v_t² dt² / (2d).
+/// Without this term a ring of grains turning with a drum penetrates the wall by
+/// v_t² dt² / (2R) every step and must be pushed back against its own neighbours.
+/// Segments and the outside of circles are flat or convex: the linearised gap is
+/// exact or conservative there.
+fn concave_drift(wall: &Wall, position: Vec2, velocity: Vec2, dt: f64) -> f64 {
+    match wall.shape {
+        WallShape::Circle {
+            centre,
+            side: CircleSide::Inside,
+            ..
+        } => {
+            let offset = position - centre;
+            let distance = offset.norm();
+            if distance == 0.0 {
+                return 0.0;
+            }
+            let v_t = (velocity - wall.motion.velocity).dot(&perp(offset / distance));
+            v_t * v_t * dt * dt / (2.0 * distance)
+        }
+        _ => 0.0,
+    }
+}
+
 impl ContactSet {
     pub fn len(&self) -> usize {
         self.contacts.len()
@@ -143,7 +169,9 @@ impl ContactSet {
                 let surface = wall.surface_velocity(near.point);
                 let mu = materials.friction(grains.material[i], wall.material);
                 let key = WALL_FLAG | ((i as u64) << 32) | w as u64;
-                let bias_n = near.gap / dt + surface.dot(&near.normal);
+                let gap =
+                    near.gap - concave_drift(wall, grains.position[i], bodies[i].velocity, dt);
+                let bias_n = gap / dt + surface.dot(&near.normal);
                 self.push(
                     bodies,
                     i as u32,
