@@ -76,7 +76,9 @@ fn run_once(k: usize, overrides: &[String]) -> MillRun {
         simulated_time: s.simulated_time,
         steps: s.steps,
         mean_iterations: s.solver.mean_iterations,
-        contact_updates_per_second: s.solver.contact_updates as f64 / s.stage_time.contact,
+        // Rejected attempts take contact time too: count their updates.
+        contact_updates_per_second: (s.solver.contact_updates + s.solver.rejected_updates) as f64
+            / s.stage_time.contact,
         grains: s.grains,
         grains_lost: s.grains_lost,
         retried_steps: s.solver.retried_steps,

@@ -17,7 +17,10 @@ fn settled_rows(froude: f64, end: f64, settled: f64) -> (Vec<String>, Vec<f64>, 
             "scenario.grain_radius=0.004",
             "scenario.grain_radius_std=0.0002",
             &format!("case.end_time={end}"),
-            "case.output_every=0.25",
+            &format!(
+                "case.output_every={}",
+                if froude < 1e-3 { 1.0 } else { 0.25 }
+            ),
             "contact.warm_start=true",
         ],
         &format!("drum_fr_{froude}"),
@@ -44,6 +47,17 @@ fn settled_rows(froude: f64, end: f64, settled: f64) -> (Vec<String>, Vec<f64>, 
 
 fn regimes(froude: f64, end: f64, settled: f64) -> Vec<String> {
     settled_rows(froude, end, settled).0
+}
+
+/// Slumping: the bed rides with the drum, then avalanches, and between avalanches it
+/// rests in the drum's frame. Output rows of 1 s span an avalanche cycle.
+#[test]
+fn slowest_drum_slumps() {
+    let observed = regimes(1e-4, 4.0, 1.0);
+    assert!(
+        observed.iter().all(|r| r == "slumping"),
+        "Fr = 1e-4: {observed:?}"
+    );
 }
 
 #[test]

@@ -6,8 +6,9 @@
 //!   the time to fall R/8 from rest, √(R / 4g) (a ballistic flight, not the short gaps
 //!   between collisions of a flowing layer), averaged over the output interval;
 //! - `flowing_min`: smallest fraction, over the interval, of grains whose velocity
-//!   differs from the drum's rigid rotation by more than `tolerance` ω R (zero when the
-//!   bed comes to rest in the drum's frame between avalanches: slumping);
+//!   differs from the drum's rigid rotation by more than `tolerance` ω R, or ten times
+//!   the contact solver's velocity resolution if larger (zero when the bed comes to
+//!   rest in the drum's frame between avalanches: slumping);
 //! - `angle_of_repose`: angle from the vertical of the bed's centroid seen from the
 //!   drum's centre, which for a flat free surface equals the surface's slope.
 
@@ -76,7 +77,10 @@ impl RegimeMeter {
 
     pub fn record(&mut self, state: &State, report: &ContactReport, dt: f64) {
         let g = &state.grains;
-        let bound = self.tolerance * self.omega.abs() * self.radius;
+        // Velocity differences within ten times what the contact tolerance leaves
+        // (tolerance / dt) are solver jitter, not flow: this matters for slow drums.
+        let bound =
+            (self.tolerance * self.omega.abs() * self.radius).max(10.0 * report.tolerance / dt);
         let (mut active, mut free, mut flowing) = (0usize, 0usize, 0usize);
         for i in 0..g.len() {
             if g.lost[i] {
