@@ -131,6 +131,20 @@ fn assert_refused(output: &Output, case: &Path, key: &str, line: Option<usize>) 
     message.to_owned()
 }
 
+/// Runs the base case with the `n`-th `from` replaced by `to` (the `variant` triple),
+/// asserts it is refused at `key` on the line holding `marker`, and returns the message.
+fn refused_variant(
+    label: &str,
+    (from, n, to): (&str, usize, &str),
+    marker: &str,
+    key: &str,
+) -> String {
+    let text = variant(from, n, to);
+    let (case, out) = write_case(label, &text);
+    let line = line_of(&text, marker);
+    assert_run_refused(&run(&case, &out, &[]), &case, &out, key, Some(line))
+}
+
 /// `assert_refused` for a run, and the run wrote nothing.
 fn assert_run_refused(
     output: &Output,
@@ -166,34 +180,26 @@ fn base_case_runs() {
 
 #[test]
 fn unknown_key_in_case_section() {
-    let text = variant("end_time = 0.01", 0, "end_tiem = 0.01");
-    let (case, out) = write_case("unknown_case_key", &text);
-    let line = line_of(&text, "end_tiem = 0.01");
-    let message = assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    let message = refused_variant(
+        "unknown_case_key",
+        ("end_time = 0.01", 0, "end_tiem = 0.01"),
+        "end_tiem = 0.01",
         "case.end_tiem",
-        Some(line),
     );
     assert!(message.contains("end_time"), "suggests the keys: {message}");
 }
 
 #[test]
 fn unknown_key_in_plugin_section() {
-    let text = variant(
-        "solver = \"nscd\"\n",
-        0,
-        "solver = \"nscd\"\ntolerence = 1e-6\n",
-    );
-    let (case, out) = write_case("unknown_plugin_key", &text);
-    let line = line_of(&text, "tolerence = 1e-6");
-    let message = assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    let message = refused_variant(
+        "unknown_plugin_key",
+        (
+            "solver = \"nscd\"\n",
+            0,
+            "solver = \"nscd\"\ntolerence = 1e-6\n",
+        ),
+        "tolerence = 1e-6",
         "contact.tolerence",
-        Some(line),
     );
     assert!(
         message.contains("tolerance"),
@@ -205,32 +211,26 @@ fn unknown_key_in_plugin_section() {
 /// section, and a missing `[case]`. The key path must be the one written in the file.
 #[test]
 fn unknown_and_missing_keys_are_named_where_they_are() {
-    let text = variant("radius = 0.01", 1, "radus = 0.01");
-    let (case, out) = write_case("unknown_grain_key", &text);
-    let line = line_of(&text, "radus = 0.01");
-    assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    refused_variant(
+        "unknown_grain_key",
+        ("radius = 0.01", 1, "radus = 0.01"),
+        "radus = 0.01",
         "grains[1].radus",
-        Some(line),
     );
 
-    let text = variant("max = [1.0, 1.0]", 0, "mx = [1.0, 1.0]");
-    let (case, out) = write_case("unknown_inline_key", &text);
-    let line = line_of(&text, "domain = { min = [-1.0, -1.0], mx = [1.0, 1.0] }");
-    assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    refused_variant(
+        "unknown_inline_key",
+        ("max = [1.0, 1.0]", 0, "mx = [1.0, 1.0]"),
+        "domain = { min = [-1.0, -1.0], mx = [1.0, 1.0] }",
         "case.domain.mx",
-        Some(line),
     );
 
-    let text = variant("[friction]", 0, "[frictions]");
-    let (case, out) = write_case("unknown_section", &text);
-    let line = line_of(&text, "[frictions]");
-    assert_run_refused(&run(&case, &out, &[]), &case, &out, "frictions", Some(line));
+    refused_variant(
+        "unknown_section",
+        ("[friction]", 0, "[frictions]"),
+        "[frictions]",
+        "frictions",
+    );
 
     let start = BASE.find("[contact]").unwrap();
     let (case, out) = write_case("missing_case_section", &BASE[start..]);
@@ -240,27 +240,19 @@ fn unknown_and_missing_keys_are_named_where_they_are() {
 
 #[test]
 fn wrong_type() {
-    let text = variant("dt_max = 1e-3", 0, "dt_max = \"fast\"");
-    let (case, out) = write_case("wrong_type", &text);
-    let line = line_of(&text, "dt_max = \"fast\"");
-    let message = assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    let message = refused_variant(
+        "wrong_type",
+        ("dt_max = 1e-3", 0, "dt_max = \"fast\""),
+        "dt_max = \"fast\"",
         "case.dt_max",
-        Some(line),
     );
     assert!(message.contains("\"fast\""), "shows the value: {message}");
 
-    let text = variant("radius = 0.01", 1, "radius = \"big\"");
-    let (case, out) = write_case("wrong_type_grain", &text);
-    let line = line_of(&text, "radius = \"big\"");
-    assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    refused_variant(
+        "wrong_type_grain",
+        ("radius = 0.01", 1, "radius = \"big\""),
+        "radius = \"big\"",
         "grains[1].radius",
-        Some(line),
     );
 }
 
@@ -268,16 +260,7 @@ fn wrong_type() {
 fn negative_and_zero_radius() {
     for (label, radius) in [("negative_radius", "-0.01"), ("zero_radius", "0.0")] {
         let bad = format!("radius = {radius}");
-        let text = variant("radius = 0.01", 1, &bad);
-        let (case, out) = write_case(label, &text);
-        let line = line_of(&text, &bad);
-        let message = assert_run_refused(
-            &run(&case, &out, &[]),
-            &case,
-            &out,
-            "grains[1].radius",
-            Some(line),
-        );
+        let message = refused_variant(label, ("radius = 0.01", 1, &bad), &bad, "grains[1].radius");
         assert!(message.contains("grain 1"), "names the grain: {message}");
         assert!(
             message.contains("positive"),
@@ -288,15 +271,11 @@ fn negative_and_zero_radius() {
 
 #[test]
 fn zero_density() {
-    let text = variant("density = 2500.0", 1, "density = 0.0");
-    let (case, out) = write_case("zero_density", &text);
-    let line = line_of(&text, "density = 0.0");
-    let message = assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    let message = refused_variant(
+        "zero_density",
+        ("density = 2500.0", 1, "density = 0.0"),
+        "density = 0.0",
         "grains[1].density",
-        Some(line),
     );
     assert!(message.contains("grain 1"), "names the grain: {message}");
     assert!(
@@ -307,15 +286,11 @@ fn zero_density() {
 
 #[test]
 fn overlapping_initial_grains() {
-    let text = variant("position = [0.05, 0.01]", 0, "position = [0.01, 0.01]");
-    let (case, out) = write_case("overlap", &text);
-    let line = line_of(&text, "position = [0.01, 0.01]");
-    let message = assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    let message = refused_variant(
+        "overlap",
+        ("position = [0.05, 0.01]", 0, "position = [0.01, 0.01]"),
+        "position = [0.01, 0.01]",
         "grains[1].position",
-        Some(line),
     );
     assert!(
         message.contains("grain 0 and grain 1 overlap"),
@@ -325,15 +300,11 @@ fn overlapping_initial_grains() {
 
 #[test]
 fn grain_outside_domain() {
-    let text = variant("position = [0.05, 0.01]", 0, "position = [5.0, 0.01]");
-    let (case, out) = write_case("outside", &text);
-    let line = line_of(&text, "position = [5.0, 0.01]");
-    let message = assert_run_refused(
-        &run(&case, &out, &[]),
-        &case,
-        &out,
+    let message = refused_variant(
+        "outside",
+        ("position = [0.05, 0.01]", 0, "position = [5.0, 0.01]"),
+        "position = [5.0, 0.01]",
         "grains[1].position",
-        Some(line),
     );
     assert!(message.contains("grain 1"), "names the grain: {message}");
     assert!(message.contains("outside the domain"), "{message}");
