@@ -107,3 +107,47 @@ fn step_log_has_one_row_per_accepted_step() {
     // The tolerance is 1e-4 of the radius, 1e-6 m.
     assert!(steps.numbers("residual").iter().all(|r| *r <= 1e-6));
 }
+
+/// Every ParaView frame is complete: each data array holds one value per grain and
+/// component, and the collection lists the frames at the output times.
+#[test]
+fn paraview_frames_are_complete() {
+    let out = scratch("paraview");
+    let pile = case("box_pile.toml");
+    let result = sablier(&[
+        "run",
+        pile.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "case.end_time=0.1",
+        "-q",
+    ]);
+    assert!(result.status.success());
+    let frame = std::fs::read_to_string(out.join("grains_00002.vtu")).unwrap();
+    let grains = 300;
+    assert!(frame.contains(&format!("NumberOfPoints=\"{grains}\"")));
+    for piece in frame.split("<DataArray").skip(1) {
+        let (head, body) = piece.split_once('>').unwrap();
+        let values = body
+            .split("</DataArray>")
+            .next()
+            .unwrap()
+            .split_whitespace()
+            .count();
+        let components = head
+            .split("NumberOfComponents=\"")
+            .nth(1)
+            .map_or(1, |rest| rest.split('"').next().unwrap().parse().unwrap());
+        assert_eq!(values, grains * components, "array {head}");
+    }
+    let pvd = std::fs::read_to_string(out.join("grains.pvd")).unwrap();
+    for (k, t) in ["0", "0.05", "0.1"].iter().enumerate() {
+        assert!(
+            pvd.contains(&format!(
+                "timestep=\"{t}\" part=\"0\" file=\"grains_{k:05}.vtu\""
+            )),
+            "{pvd}"
+        );
+    }
+}
