@@ -396,3 +396,17 @@ fn check_refuses_bad_input_and_accepts_a_shipped_case() {
     );
     assert!(output.stderr.is_empty());
 }
+
+/// Not-a-number and infinite values are refused where the physics takes them.
+#[test]
+fn non_finite_values() {
+    refused_variant(
+        "nan_wall",
+        ("from = [-1.0, 0.0]", 0, "from = [nan, 0.0]"),
+        "from = [nan, 0.0]",
+        "walls[0].from",
+    );
+    let text = variant("dt_max = 1e-3", 0, "dt_max = 1e-3\ngravity = [0.0, -inf]");
+    let (case, out) = write_case("inf_gravity", &text);
+    assert_run_refused(&run(&case, &out, &[]), &case, &out, "case.gravity", None);
+}

@@ -172,6 +172,9 @@ fn assemble(case: CaseFile, registry: &Registry) -> Result<Simulation, InputErro
         ));
     }
     let gravity = scene.gravity.unwrap_or(case_gravity);
+    if !(gravity.x.is_finite() && gravity.y.is_finite()) {
+        return Err(InputError::at("case.gravity", "must be finite"));
+    }
     let mut materials = Materials::default();
     for (a, b, mu) in &scene.friction {
         materials.set_friction(a, b, *mu);
@@ -328,6 +331,30 @@ fn wall_spec(w: &WallEntry, key: &str) -> Result<WallSpec, InputError> {
             }
         }
     };
+    let fields = [
+        ("from", w.from),
+        ("to", w.to),
+        ("centre", w.centre),
+        ("velocity", w.velocity),
+        ("pivot", w.pivot),
+    ];
+    let scalars = [
+        ("radius", w.radius),
+        ("angular_velocity", w.angular_velocity),
+    ];
+    let bad = fields
+        .iter()
+        .find(|(_, v)| v.is_some_and(|p| !p.iter().all(|x| x.is_finite())))
+        .map(|(name, _)| *name)
+        .or_else(|| {
+            scalars
+                .iter()
+                .find(|(_, v)| v.is_some_and(|x| !x.is_finite()))
+                .map(|(name, _)| *name)
+        });
+    if let Some(field) = bad {
+        return Err(InputError::at(format!("{key}.{field}"), "must be finite"));
+    }
     let pivot = match (w.pivot, shape) {
         (Some(p), _) => Vec2::from(p),
         (None, WallShape::Circle { centre, .. }) => centre,
