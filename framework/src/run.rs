@@ -41,6 +41,7 @@ struct Outputs {
     pairs: Vec<(u32, u32)>,
     last_row: Vec<(String, Observation)>,
     names: Vec<String>,
+    max_penetration: f64,
 }
 
 /// Column names of `series.csv` for this simulation.
@@ -100,6 +101,7 @@ pub fn run(
         pairs: Vec::new(),
         last_row: Vec::new(),
         names,
+        max_penetration: 0.0,
     };
     let mut ws = StepWorkspace::default();
     ws.report
@@ -188,10 +190,29 @@ fn run_loop(
             }
         }
         write_frame(sim, ws, outputs, interval)?;
+        check_overlap(sim, outputs)?;
         progress(Progress {
             time: sim.state.time,
             end_time: settings.end_time,
             steps: sim.state.steps,
+        });
+    }
+    Ok(())
+}
+
+/// Overlap beyond this fraction of the smallest radius means the contact solution is
+/// garbage (grains pass through each other): the run stops rather than go on.
+const OVERLAP_LIMIT: f64 = 0.5;
+
+fn check_overlap(sim: &Simulation, outputs: &Outputs) -> Result<(), RunError> {
+    let limit = OVERLAP_LIMIT * sim.state.grains.min_radius().unwrap_or(f64::INFINITY);
+    if outputs.max_penetration > limit {
+        return Err(RunError::Stage {
+            stage: "overlap check",
+            message: format!(
+                "grains overlap by {:.3e} m at t = {:.6e} s, more than half the smallest radius",
+                outputs.max_penetration, sim.state.time
+            ),
         });
     }
     Ok(())
@@ -272,6 +293,8 @@ fn write_frame(
         }
     };
     let lost = state.grains.lost.iter().filter(|l| **l).count();
+    outputs.max_penetration =
+        crate::observe::max_penetration(state, &mut outputs.grid, &mut outputs.pairs);
     let mut values: Vec<Observation> = [
         state.time,
         state.steps as f64,
@@ -283,7 +306,7 @@ fn write_frame(
         state.grains.kinetic_energy(),
         (state.grains.len() - lost) as f64,
         lost as f64,
-        crate::observe::max_penetration(state, &mut outputs.grid, &mut outputs.pairs),
+        outputs.max_penetration,
         per_step(interval.contacts as f64),
         per_step(interval.iterations),
         interval.residual,
