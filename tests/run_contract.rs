@@ -3,32 +3,36 @@
 
 mod common;
 
+use std::path::PathBuf;
 use std::process::Command;
 
 use common::{case, scratch};
 
-fn sablier(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sablier"))
-        .args(args)
+/// `sablier run CASE --out <scratch LABEL> --set S...`; the output and the folder.
+fn run_cli(case_file: &str, label: &str, sets: &[&str]) -> (std::process::Output, PathBuf) {
+    let out = scratch(label);
+    let mut args = vec![
+        "run".to_owned(),
+        case(case_file).display().to_string(),
+        "--out".into(),
+        out.display().to_string(),
+        "-q".into(),
+    ];
+    for set in sets {
+        args.extend(["--set".to_owned(), set.to_string()]);
+    }
+    let output = Command::new(env!("CARGO_BIN_EXE_sablier"))
+        .args(&args)
         .output()
-        .expect("sablier runs")
+        .expect("sablier runs");
+    (output, out)
 }
 
 #[test]
 fn same_case_gives_the_same_bits() {
-    let pile = case("box_pile.toml");
     let mut outputs = Vec::new();
     for label in ["determinism_a", "determinism_b"] {
-        let out = scratch(label);
-        let status = sablier(&[
-            "run",
-            pile.to_str().unwrap(),
-            "--out",
-            out.to_str().unwrap(),
-            "--set",
-            "case.end_time=0.3",
-            "-q",
-        ]);
+        let (status, out) = run_cli("box_pile.toml", label, &["case.end_time=0.3"]);
         assert!(
             status.status.success(),
             "{}",
@@ -43,18 +47,11 @@ fn same_case_gives_the_same_bits() {
 
 #[test]
 fn unconverged_contact_solve_stops_the_run_readably() {
-    let pile = case("box_pile.toml");
-    let out = scratch("not_converged");
-    let result = sablier(&[
-        "run",
-        pile.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "contact.max_iterations=1",
-        "--set",
-        "case.max_step_retries=2",
-    ]);
+    let (result, out) = run_cli(
+        "box_pile.toml",
+        "not_converged",
+        &["contact.max_iterations=1", "case.max_step_retries=2"],
+    );
     assert_eq!(result.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&result.stderr);
     assert!(
@@ -82,19 +79,11 @@ fn unconverged_contact_solve_stops_the_run_readably() {
 
 #[test]
 fn step_log_has_one_row_per_accepted_step() {
-    let out = scratch("step_log");
-    let plane = case("inclined_plane.toml");
-    let result = sablier(&[
-        "run",
-        plane.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "case.end_time=0.5",
-        "--set",
-        "case.step_log=true",
-        "-q",
-    ]);
+    let (result, out) = run_cli(
+        "inclined_plane.toml",
+        "step_log",
+        &["case.end_time=0.5", "case.step_log=true"],
+    );
     assert!(result.status.success());
     let steps = common::Series::read(&out.join("steps.csv"));
     let series = common::Series::read(&out.join("series.csv"));
@@ -112,17 +101,7 @@ fn step_log_has_one_row_per_accepted_step() {
 /// component, and the collection lists the frames at the output times.
 #[test]
 fn paraview_frames_are_complete() {
-    let out = scratch("paraview");
-    let pile = case("box_pile.toml");
-    let result = sablier(&[
-        "run",
-        pile.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "case.end_time=0.1",
-        "-q",
-    ]);
+    let (result, out) = run_cli("box_pile.toml", "paraview", &["case.end_time=0.1"]);
     assert!(result.status.success());
     let frame = std::fs::read_to_string(out.join("grains_00002.vtu")).unwrap();
     let grains = 300;
