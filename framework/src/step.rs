@@ -125,12 +125,14 @@ fn attempt(
     clock: &mut Instant,
 ) -> Result<Result<(), Rejection>, RunError> {
     let state = &mut sim.state;
+    if let Some(fluid) = sim.fluid.as_mut() {
+        lap(clock);
+        fluid.advance(state, dt, &mut ws.coupling)?;
+        ws.times.fluid += lap(clock);
+    }
+    // The start-of-step velocities, restored if the attempt is rejected.
     ws.saved_velocity.clone_from(&state.grains.velocity);
     ws.saved_omega.clone_from(&state.grains.omega);
-    if let Some(fluid) = sim.fluid.as_mut() {
-        fluid.advance(state, dt, &mut ws.coupling)?;
-    }
-    ws.times.fluid += lap(clock);
     free_velocity(state, dt, sim.fluid.is_some().then_some(&ws.coupling));
     ws.times.free_velocity += lap(clock);
     sim.contact.solve(
