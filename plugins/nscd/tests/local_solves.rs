@@ -123,3 +123,61 @@ fn head_on_grains_stop_and_sliding_impulse_is_mu_pn() {
     assert!((grains.omega[0] - grains.omega[1]).abs() < 1e-12);
     assert!((grains.omega[0].abs() - spin.abs()).abs() < 1e-9);
 }
+
+/// Unequal grains in a sliding contact: each spins up by −r Δp_t / I with its own
+/// radius and inertia (the printed algorithm divides both by r_j), and the impulse is
+/// μ p_n with p_n = m_i m_j / (m_i + m_j) times the approach speed.
+#[test]
+fn unequal_grains_spin_up_with_their_own_radius() {
+    let mut materials = Materials::default();
+    let mut grains = Grains::default();
+    let material = materials.intern("grain");
+    let mu = 0.2;
+    materials.set_friction("grain", "grain", mu);
+    let (r_small, r_large) = (0.01, 0.02);
+    for (x, r, vx, vy) in [(-r_small, r_small, 1.0, 1.0), (r_large, r_large, 0.0, 0.0)] {
+        let spec = GrainSpec {
+            position: Vec2::new(x, 0.0),
+            velocity: Vec2::new(vx, vy),
+            omega: 0.0,
+            radius: r,
+            density: 1000.0,
+            material: "grain".into(),
+            fixed: false,
+        };
+        grains.push(&spec, material, InertiaModel::Disk);
+    }
+    let (m_i, m_j) = (grains.mass[0], grains.mass[1]);
+    let mut report = ContactReport::default();
+    solver().solve(
+        ContactProblem {
+            grains: &mut grains,
+            walls: &[],
+            materials: &materials,
+            dt: 1e-3,
+            alert_distance: 0.01,
+        },
+        &mut report,
+    );
+    let p_n = m_i * m_j / (m_i + m_j) * 1.0;
+    let p_t = mu * p_n;
+    // Sliding check: the stick impulse would exceed μ p_n here.
+    let stick = 1.0 / ((1.0 + 2.0) / m_i + (1.0 + 2.0) / m_j);
+    assert!(stick > p_t);
+    // Friction opposes the upward slip of grain i: it pushes i down and j up.
+    assert!((grains.velocity[0].y - (1.0 - p_t / m_i)).abs() < 1e-12);
+    assert!((grains.velocity[1].y - p_t / m_j).abs() < 1e-12);
+    for (k, r, m) in [(0, r_small, m_i), (1, r_large, m_j)] {
+        let inertia = 0.5 * m * r * r;
+        let expected = r * p_t / inertia;
+        assert!(
+            (grains.omega[k].abs() - expected).abs() < 1e-9 * expected,
+            "grain {k}: ω = {}, expected {expected}",
+            grains.omega[k]
+        );
+    }
+    assert!(
+        (grains.omega[0] / grains.omega[1]).abs() > 7.99,
+        "ω = 2 p_t / (m r) ∝ 1/r³ for disks of one density"
+    );
+}
