@@ -6,46 +6,48 @@ use sablier_framework::model::{
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver, Vec2};
 use sablier_nscd::{Convergence, Nscd, NscdSettings};
 
-fn solver() -> Nscd {
-    Nscd::new(NscdSettings {
+/// A grain of density 1000 and material "grain".
+fn grain(position: Vec2, radius: f64, velocity: Vec2) -> GrainSpec {
+    GrainSpec {
+        position,
+        velocity,
+        omega: 0.0,
+        radius,
+        density: 1000.0,
+        material: "grain".into(),
+        fixed: false,
+    }
+}
+
+fn grains_of(specs: &[GrainSpec], materials: &mut Materials, inertia: InertiaModel) -> Grains {
+    let mut grains = Grains::default();
+    let material = materials.intern("grain");
+    for spec in specs {
+        grains.push(spec, material, inertia);
+    }
+    grains
+}
+
+/// One solve to round-off (dt = 1 ms, alert distance 1 cm).
+fn solve(grains: &mut Grains, walls: &[Wall], materials: &Materials) -> ContactReport {
+    let mut solver = Nscd::new(NscdSettings {
         tolerance: 1e-12,
         max_iterations: 100,
         relaxation: 1.0,
         warm_start: false,
         convergence: Convergence::Verified,
-    })
-}
-
-fn one_grain(velocity: Vec2, materials: &mut Materials) -> Grains {
-    let mut grains = Grains::default();
-    let material = materials.intern("grain");
-    let spec = GrainSpec {
-        position: Vec2::new(0.0, 0.01),
-        velocity,
-        omega: 0.0,
-        radius: 0.01,
-        density: 1000.0,
-        material: "grain".into(),
-        fixed: false,
+    });
+    let mut report = ContactReport::default();
+    let problem = ContactProblem {
+        grains,
+        walls,
+        materials,
+        dt: 1e-3,
+        alert_distance: 0.01,
     };
-    grains.push(&spec, material, InertiaModel::Disk);
-    grains
-}
-
-fn belt(speed: f64, materials: &mut Materials) -> Wall {
-    Wall {
-        name: "belt".into(),
-        shape: WallShape::Segment {
-            from: Vec2::new(-1.0, 0.0),
-            to: Vec2::new(1.0, 0.0),
-        },
-        material: materials.intern("belt"),
-        motion: WallMotion {
-            velocity: Vec2::new(speed, 0.0),
-            angular_velocity: 0.0,
-            pivot: Vec2::zeros(),
-        },
-    }
+    solver.solve(problem, &mut report);
+    assert!(report.converged);
+    report
 }
 
 /// A grain pressed onto a belt moving at V sticks to it: the contact point moves at V.
@@ -54,20 +56,23 @@ fn belt(speed: f64, materials: &mut Materials) -> Wall {
 #[test]
 fn moving_wall_drags_a_sticking_grain() {
     let mut materials = Materials::default();
-    let mut grains = one_grain(Vec2::new(0.0, -0.1), &mut materials);
-    let walls = [belt(0.3, &mut materials)];
-    materials.set_friction("grain", "belt", 10.0);
-    let mut report = ContactReport::default();
-    solver().solve(
-        ContactProblem {
-            grains: &mut grains,
-            walls: &walls,
-            materials: &materials,
-            dt: 1e-3,
-            alert_distance: 0.01,
+    let spec = grain(Vec2::new(0.0, 0.01), 0.01, Vec2::new(0.0, -0.1));
+    let mut grains = grains_of(&[spec], &mut materials, InertiaModel::Disk);
+    let belt = Wall {
+        name: "belt".into(),
+        shape: WallShape::Segment {
+            from: Vec2::new(-1.0, 0.0),
+            to: Vec2::new(1.0, 0.0),
         },
-        &mut report,
-    );
+        material: materials.intern("belt"),
+        motion: WallMotion {
+            velocity: Vec2::new(0.3, 0.0),
+            angular_velocity: 0.0,
+            pivot: Vec2::zeros(),
+        },
+    };
+    materials.set_friction("grain", "belt", 10.0);
+    let report = solve(&mut grains, &[belt], &materials);
     let (v, omega_r) = (grains.velocity[0], grains.omega[0] * 0.01);
     assert!(v.y.abs() < 1e-15, "normal velocity cancelled: {}", v.y);
     assert!((v.x - 0.1).abs() < 1e-12, "v = {}", v.x);
@@ -84,32 +89,13 @@ fn moving_wall_drags_a_sticking_grain() {
 #[test]
 fn head_on_grains_stop_and_sliding_impulse_is_mu_pn() {
     let mut materials = Materials::default();
-    let mut grains = Grains::default();
-    let material = materials.intern("grain");
+    let specs = [
+        grain(Vec2::new(-0.01, 0.0), 0.01, Vec2::new(1.0, 0.5)),
+        grain(Vec2::new(0.01, 0.0), 0.01, Vec2::new(-1.0, -0.5)),
+    ];
+    let mut grains = grains_of(&specs, &mut materials, InertiaModel::Sphere);
     materials.set_friction("grain", "grain", 0.1);
-    for (x, vx, vy) in [(-0.01, 1.0, 0.5), (0.01, -1.0, -0.5)] {
-        let spec = GrainSpec {
-            position: Vec2::new(x, 0.0),
-            velocity: Vec2::new(vx, vy),
-            omega: 0.0,
-            radius: 0.01,
-            density: 1000.0,
-            material: "grain".into(),
-            fixed: false,
-        };
-        grains.push(&spec, material, InertiaModel::Sphere);
-    }
-    let mut report = ContactReport::default();
-    solver().solve(
-        ContactProblem {
-            grains: &mut grains,
-            walls: &[],
-            materials: &materials,
-            dt: 1e-3,
-            alert_distance: 0.01,
-        },
-        &mut report,
-    );
+    solve(&mut grains, &[], &materials);
     // p_n = m_i m_j / (m_i + m_j) · 2 = m; sliding p_t = μ m reduces each v_y by μ.
     assert!(grains.velocity[0].x.abs() < 1e-12 && grains.velocity[1].x.abs() < 1e-12);
     assert!(
@@ -130,54 +116,29 @@ fn head_on_grains_stop_and_sliding_impulse_is_mu_pn() {
 #[test]
 fn unequal_grains_spin_up_with_their_own_radius() {
     let mut materials = Materials::default();
-    let mut grains = Grains::default();
-    let material = materials.intern("grain");
-    let mu = 0.2;
+    let (r_small, r_large, mu) = (0.01, 0.02, 0.2);
+    let specs = [
+        grain(Vec2::new(-r_small, 0.0), r_small, Vec2::new(1.0, 1.0)),
+        grain(Vec2::new(r_large, 0.0), r_large, Vec2::zeros()),
+    ];
+    let mut grains = grains_of(&specs, &mut materials, InertiaModel::Disk);
     materials.set_friction("grain", "grain", mu);
-    let (r_small, r_large) = (0.01, 0.02);
-    for (x, r, vx, vy) in [(-r_small, r_small, 1.0, 1.0), (r_large, r_large, 0.0, 0.0)] {
-        let spec = GrainSpec {
-            position: Vec2::new(x, 0.0),
-            velocity: Vec2::new(vx, vy),
-            omega: 0.0,
-            radius: r,
-            density: 1000.0,
-            material: "grain".into(),
-            fixed: false,
-        };
-        grains.push(&spec, material, InertiaModel::Disk);
-    }
     let (m_i, m_j) = (grains.mass[0], grains.mass[1]);
-    let mut report = ContactReport::default();
-    solver().solve(
-        ContactProblem {
-            grains: &mut grains,
-            walls: &[],
-            materials: &materials,
-            dt: 1e-3,
-            alert_distance: 0.01,
-        },
-        &mut report,
-    );
-    let p_n = m_i * m_j / (m_i + m_j) * 1.0;
-    let p_t = mu * p_n;
-    // Sliding check: the stick impulse would exceed μ p_n here.
-    let stick = 1.0 / ((1.0 + 2.0) / m_i + (1.0 + 2.0) / m_j);
-    assert!(stick > p_t);
+    solve(&mut grains, &[], &materials);
+    let p_t = mu * m_i * m_j / (m_i + m_j);
+    // Sliding: the impulse that would stop the slip, 1 m/s / W_tt, exceeds μ p_n.
+    assert!(1.0 / (3.0 / m_i + 3.0 / m_j) > p_t);
     // Friction opposes the upward slip of grain i: it pushes i down and j up.
     assert!((grains.velocity[0].y - (1.0 - p_t / m_i)).abs() < 1e-12);
     assert!((grains.velocity[1].y - p_t / m_j).abs() < 1e-12);
     for (k, r, m) in [(0, r_small, m_i), (1, r_large, m_j)] {
-        let inertia = 0.5 * m * r * r;
-        let expected = r * p_t / inertia;
+        let expected = r * p_t / (0.5 * m * r * r);
+        let omega = grains.omega[k].abs();
         assert!(
-            (grains.omega[k].abs() - expected).abs() < 1e-9 * expected,
-            "grain {k}: ω = {}, expected {expected}",
-            grains.omega[k]
+            (omega - expected).abs() < 1e-9 * expected,
+            "grain {k}: ω = {omega}, expected {expected}"
         );
     }
-    assert!(
-        (grains.omega[0] / grains.omega[1]).abs() > 7.99,
-        "ω = 2 p_t / (m r) ∝ 1/r³ for disks of one density"
-    );
+    // ω = 2 p_t / (m r) ∝ 1/r³ for disks of one density.
+    assert!((grains.omega[0] / grains.omega[1]).abs() > 7.99);
 }
