@@ -18,8 +18,8 @@ pub struct NscdParams {
     /// Default: 1 (none).
     #[serde(default = "default_relaxation")]
     pub relaxation: f64,
-    /// Start each solve from the previous step's impulses (a retried step: from its
-    /// rejected attempt's), scaled by the dt ratio. Default: false.
+    /// Start each solve from the last accepted step's impulses, scaled by the dt ratio.
+    /// Default: false.
     #[serde(default)]
     pub warm_start: bool,
     /// When a solve has converged. Default: `verified`.

@@ -1,6 +1,5 @@
-//! Warm start: the impulses of the last accepted step (or of the rejected attempt being
-//! retried), matched to the new contacts by key. Persistent contacts carry forces, so
-//! impulses scale with dt.
+//! Warm start: the impulses of the last accepted step, matched to the new contacts by
+//! key. Persistent contacts carry forces, so impulses scale with dt.
 
 use crate::contacts::ContactSet;
 
@@ -35,18 +34,14 @@ impl WarmStart {
         self.pending_valid = true;
     }
 
-    /// The latest solve belongs to a rejected step, which is solved again with a smaller
-    /// dt: its impulses, though not converged, are a better start for the retry than the
-    /// last accepted step's (measured on the 2d_mill drum: 8 % less wall time, 15 % fewer
-    /// retries).
+    /// The latest solve belongs to a rejected step: its retry starts again from the
+    /// last accepted step's impulses. (Starting the retry from the rejected attempt's
+    /// impulses was 7 % faster on the 2d_mill drum, but a stalled attempt then handed
+    /// its stall to every retry: a drum at Fr = 0.01 stopped unconverged.)
     pub fn reject(&mut self) {
-        if self.pending_valid {
-            std::mem::swap(&mut self.start, &mut self.pending);
-        }
         self.pending_valid = false;
     }
 
-    /// Sets the initial impulses of `set` from the last accepted step.
     pub fn load(&mut self, set: &mut ContactSet, dt: f64) {
         if self.pending_valid {
             std::mem::swap(&mut self.start, &mut self.pending);
