@@ -29,10 +29,11 @@ pub struct Nscd {
     settings: NscdSettings,
     set: ContactSet,
     bodies: Vec<SolverBody>,
-    /// Update count at which each body last received a correction above the tolerance.
+    /// Solver clock (advanced at every update) when each body last received a
+    /// correction above the tolerance.
     body_stamp: Vec<u64>,
-    /// Update count at which each contact was last solved; a contact is listed while
-    /// one of its bodies changed since.
+    /// Solver clock when each contact was last solved; a contact is listed while one of
+    /// its bodies changed since.
     contact_stamp: Vec<u64>,
     last_correction: Vec<f64>,
     warm: WarmStart,
