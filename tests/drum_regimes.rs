@@ -28,22 +28,14 @@ fn settled_rows(froude: f64, end: f64, settled: f64) -> (Vec<String>, Vec<f64>, 
         &format!("drum_fr_{froude}"),
     );
     assert_eq!(summary.grains_lost, 0, "no grain leaves the drum");
-    let times = series.numbers("t");
-    let keep = |t: &f64| *t >= settled - 1e-9;
-    let regimes = series
-        .texts("regime")
-        .into_iter()
-        .zip(&times)
-        .filter(|(_, t)| keep(t))
-        .map(|(r, _)| r)
-        .collect();
-    let overlaps = series
-        .numbers("max_penetration")
-        .into_iter()
-        .zip(&times)
-        .filter(|(_, t)| keep(t))
-        .map(|(p, _)| p)
-        .collect();
+    // Rows are in time order: keep those from the first at or after `settled`.
+    let first = series
+        .numbers("t")
+        .iter()
+        .position(|t| *t >= settled - 1e-9)
+        .expect("rows after settling");
+    let regimes = series.texts("regime").split_off(first);
+    let overlaps = series.numbers("max_penetration").split_off(first);
     (regimes, overlaps, summary.solver.tolerance)
 }
 

@@ -271,25 +271,34 @@ fn assigned_key(line: &str) -> Option<&str> {
     (!key.is_empty() && !key.starts_with('#') && !key.starts_with('[')).then_some(key)
 }
 
+/// Names the table headers of a text read top to bottom: `[a]` is `a`, the k-th
+/// `[[x]]` is `x[k]`.
+#[derive(Default)]
+struct SectionLabels<'t> {
+    entries: std::collections::HashMap<&'t str, usize>,
+}
+
+impl<'t> SectionLabels<'t> {
+    /// The section `line` opens, if it is a header.
+    fn label(&mut self, line: &'t str) -> Option<String> {
+        let (name, array) = header(line)?;
+        Some(if array {
+            let k = self.entries.entry(name).or_insert(0);
+            *k += 1;
+            format!("{name}[{}]", *k - 1)
+        } else {
+            name.to_owned()
+        })
+    }
+}
+
 /// The section that `line` (1-based) sits in, with the array index for `[[x]]`.
 fn section_at_line(text: &str, line: usize) -> Option<String> {
-    let mut current = None;
-    let mut counts = std::collections::HashMap::<&str, usize>::new();
-    for (n, l) in text.lines().enumerate() {
-        if n + 1 > line {
-            break;
-        }
-        if let Some((name, array)) = header(l) {
-            current = Some(if array {
-                let k = counts.entry(name).or_insert(0);
-                *k += 1;
-                format!("{name}[{}]", *k - 1)
-            } else {
-                name.to_owned()
-            });
-        }
-    }
-    current
+    let mut labels = SectionLabels::default();
+    text.lines()
+        .take(line)
+        .filter_map(|l| labels.label(l))
+        .last()
 }
 
 fn key_at_line(text: &str, line: usize) -> Option<String> {
@@ -309,23 +318,16 @@ pub fn locate(text: &str, key: &str) -> Option<usize> {
     };
     let mut in_section = section.is_none();
     let mut header_line = None;
-    let mut counts = std::collections::HashMap::<&str, usize>::new();
+    let mut labels = SectionLabels::default();
+    let field_base = field.split('[').next().unwrap_or(field).trim_matches('"');
     for (n, l) in text.lines().enumerate() {
-        if let Some((name, array)) = header(l) {
-            let label = if array {
-                let k = counts.entry(name).or_insert(0);
-                *k += 1;
-                format!("{name}[{}]", *k - 1)
-            } else {
-                name.to_owned()
-            };
+        if let Some(label) = labels.label(l) {
             in_section = section == Some(label.as_str());
             if in_section {
                 header_line = Some(n + 1);
             }
             continue;
         }
-        let field_base = field.split('[').next().unwrap_or(field).trim_matches('"');
         if in_section && assigned_key(l) == Some(field_base) {
             return Some(n + 1);
         }
