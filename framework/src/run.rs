@@ -142,7 +142,7 @@ pub fn run(
         wall_time: started.elapsed().as_secs_f64(),
         stage_time: ws.times.clone(),
         grains: sim.state.grains.len(),
-        grains_lost: sim.state.grains.lost.iter().filter(|l| **l).count(),
+        grains_lost: sim.state.grains.lost_count(),
         solver: stats,
         final_observables: outputs
             .last_row
@@ -292,7 +292,7 @@ fn write_frame(
             0.0
         }
     };
-    let lost = state.grains.lost.iter().filter(|l| **l).count();
+    let lost = state.grains.lost_count();
     outputs.max_penetration =
         crate::observe::max_penetration(state, &mut outputs.grid, &mut outputs.pairs);
     let mut values: Vec<Observation> = [

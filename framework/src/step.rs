@@ -2,7 +2,7 @@
 //! Each stage takes the state explicitly; a step whose contact solve fails or whose
 //! grains would move farther than the alert distance allows is rolled back and retried.
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use crate::plugin::{ContactProblem, ContactReport, FluidCoupling};
 use crate::setup::Simulation;
@@ -228,17 +228,4 @@ fn integrate(state: &mut State, dt: f64) -> Result<(), RunError> {
     state.time += dt;
     state.steps += 1;
     Ok(())
-}
-
-impl StageTimes {
-    pub fn total(&self) -> Duration {
-        Duration::from_secs_f64(
-            self.scenario
-                + self.fluid
-                + self.free_velocity
-                + self.contact
-                + self.integrate
-                + self.output,
-        )
-    }
 }

@@ -86,9 +86,9 @@ impl Grains {
         self.lost.push(false);
     }
 
-    /// Number of grains still in the domain.
-    pub fn active_count(&self) -> usize {
-        self.lost.iter().filter(|lost| !**lost).count()
+    /// Number of grains that left the domain.
+    pub fn lost_count(&self) -> usize {
+        self.lost.iter().filter(|lost| **lost).count()
     }
 
     /// Freezes grain `i` out of the simulation; it keeps its last position.
