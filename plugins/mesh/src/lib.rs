@@ -1,0 +1,80 @@
+//! Triangle meshes with tagged boundary edges, for the fluid solvers.
+//!
+//! A [`Mesh`] is only ever built through [`Mesh::new`], which checks it: every triangle
+//! has positive area and the same orientation (counter-clockwise after construction),
+//! every edge is shared by at most two triangles, and every boundary edge carries a tag.
+
+mod check;
+pub mod rectangle;
+
+pub use check::MeshError;
+use sablier_framework::Vec2;
+
+/// A boundary edge: two nodes and the index of its tag in [`Mesh::tags`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BoundaryEdge {
+    pub nodes: [usize; 2],
+    pub tag: usize,
+}
+
+/// A checked triangle mesh. Fields are read-only after [`Mesh::new`].
+#[derive(Clone, Debug)]
+pub struct Mesh {
+    nodes: Vec<Vec2>,
+    triangles: Vec<[usize; 3]>,
+    boundary: Vec<BoundaryEdge>,
+    tags: Vec<String>,
+}
+
+impl Mesh {
+    /// Checks and builds a mesh. Triangles given clockwise throughout are reoriented;
+    /// a mesh with mixed orientation (folded) is rejected.
+    pub fn new(
+        nodes: Vec<Vec2>,
+        triangles: Vec<[usize; 3]>,
+        boundary: Vec<BoundaryEdge>,
+        tags: Vec<String>,
+    ) -> Result<Mesh, MeshError> {
+        let triangles = check::oriented_triangles(&nodes, triangles)?;
+        check::boundary_is_tagged(&nodes, &triangles, &boundary, tags.len())?;
+        Ok(Mesh {
+            nodes,
+            triangles,
+            boundary,
+            tags,
+        })
+    }
+
+    pub fn nodes(&self) -> &[Vec2] {
+        &self.nodes
+    }
+
+    /// Counter-clockwise node triples.
+    pub fn triangles(&self) -> &[[usize; 3]] {
+        &self.triangles
+    }
+
+    pub fn boundary(&self) -> &[BoundaryEdge] {
+        &self.boundary
+    }
+
+    /// Boundary tag names; [`BoundaryEdge::tag`] indexes this.
+    pub fn tags(&self) -> &[String] {
+        &self.tags
+    }
+
+    pub fn tag_index(&self, name: &str) -> Option<usize> {
+        self.tags.iter().position(|t| t == name)
+    }
+
+    /// Signed area of triangle `t` (positive).
+    pub fn area(&self, t: usize) -> f64 {
+        triangle_area(&self.nodes, self.triangles[t])
+    }
+}
+
+/// Signed area of a node triple: positive when counter-clockwise.
+pub fn triangle_area(nodes: &[Vec2], [a, b, c]: [usize; 3]) -> f64 {
+    let (ab, ac) = (nodes[b] - nodes[a], nodes[c] - nodes[a]);
+    0.5 * (ab.x * ac.y - ab.y * ac.x)
+}
