@@ -119,10 +119,10 @@ fn run_point(mut point: Point) -> Point {
         format!("case.end_time={}", point.end_time),
         "scenario.grain_radius=0.004".into(),
         "scenario.grain_radius_std=0.0002".into(),
-        "contact.warm_start=true".into(),
+        "contact.nscd.warm_start=true".into(),
         // The solver's default, 1e-4 of the smallest radius (3.5 mm), not the case's
         // 1.3e-5 m: at low Fr its velocity resolution tol/dt is close to ω R.
-        "contact.tolerance=3.5e-7".into(),
+        "contact.nscd.tolerance=3.5e-7".into(),
         "case.vtk=false".into(),
     ]
     .into();

@@ -33,7 +33,7 @@ enum Command {
         /// Output folder. Default: out/<case file name>.
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Override a case value, e.g. --set contact.tolerance=1e-6 (repeatable).
+        /// Override a case value, e.g. --set contact.nscd.tolerance=1e-6 (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         overrides: Vec<String>,
         /// Print nothing but errors.

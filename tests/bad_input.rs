@@ -196,15 +196,32 @@ fn unknown_key_in_plugin_section() {
         (
             "solver = \"nscd\"\n",
             0,
-            "solver = \"nscd\"\ntolerence = 1e-6\n",
+            "solver = \"nscd\"\n[contact.nscd]\ntolerence = 1e-6\n",
         ),
         "tolerence = 1e-6",
-        "contact.tolerence",
+        "contact.nscd.tolerence",
     );
     assert!(
         message.contains("tolerance"),
         "suggests the keys: {message}"
     );
+}
+
+/// A solver's parameter written directly under `[contact]` is refused with a pointer to
+/// the solver's own table, so that switching `contact.solver` never leaves it unread.
+#[test]
+fn solver_parameter_outside_its_table() {
+    let message = refused_variant(
+        "flat_solver_key",
+        (
+            "solver = \"nscd\"\n",
+            0,
+            "solver = \"nscd\"\ntolerance = 1e-6\n",
+        ),
+        "tolerance = 1e-6",
+        "contact.tolerance",
+    );
+    assert!(message.contains("[contact.nscd]"), "{message}");
 }
 
 /// Unknown keys elsewhere: in a `[[grains]]` entry, in an inline table, a whole unknown

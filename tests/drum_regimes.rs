@@ -21,9 +21,9 @@ fn settled_rows(froude: f64, end: f64, settled: f64) -> (Vec<String>, Vec<f64>, 
                 "case.output_every={}",
                 if froude < 1e-3 { 1.0 } else { 0.25 }
             ),
-            "contact.warm_start=true",
+            "contact.nscd.warm_start=true",
             // The solver's default, 1e-4 of the smallest radius (3.5 mm), not the case's.
-            "contact.tolerance=3.5e-7",
+            "contact.nscd.tolerance=3.5e-7",
         ],
         &format!("drum_fr_{froude}"),
     );

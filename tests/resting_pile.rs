@@ -9,7 +9,7 @@ use common::{case, run};
 fn resting_pile_stays_at_rest() {
     let (summary, series, _) = run(&case("box_pile.toml"), &[], "resting_pile");
     assert_eq!(summary.grains_lost, 0);
-    let tolerance: f64 = 1e-7; // contact.tolerance of box_pile.toml
+    let tolerance: f64 = 1e-7; // contact.nscd.tolerance of box_pile.toml
     let dt = 1e-3; // case.dt_max
     let times = series.numbers("t");
     let energy = series.numbers("kinetic_energy");

@@ -50,7 +50,7 @@ fn unconverged_contact_solve_stops_the_run_readably() {
     let (result, out) = run_cli(
         "box_pile.toml",
         "not_converged",
-        &["contact.max_iterations=1", "case.max_step_retries=2"],
+        &["contact.nscd.max_iterations=1", "case.max_step_retries=2"],
     );
     assert_eq!(result.status.code(), Some(1));
     let stderr = String::from_utf8_lossy(&result.stderr);

@@ -9,8 +9,10 @@ use crate::state::State;
 
 /// What a contact solver is built from.
 pub struct ContactSetup<'a> {
-    /// The `[contact]` table, `solver` key removed.
+    /// The solver's own table, `[contact.NAME]` (empty when the case has none).
     pub params: &'a toml::Table,
+    /// Key path of that table, `contact.NAME`, for error messages.
+    pub section: &'a str,
     /// Smallest grain radius of the scene (m), for length defaults.
     pub min_radius: f64,
 }

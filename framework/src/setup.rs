@@ -225,13 +225,7 @@ fn assemble(case: CaseFile, registry: &Registry) -> Result<Simulation, InputErro
         alert_distance,
     };
 
-    let mut contact_table = case.contact.clone().unwrap_or_default();
-    let contact_name = plugin_name(&mut contact_table, "contact", "solver", Some("nscd"))?;
-    let contact_entry = lookup(&registry.contact, "contact.solver", &contact_name)?;
-    let contact = (contact_entry.factory)(&ContactSetup {
-        params: &contact_table,
-        min_radius,
-    })?;
+    let (contact, contact_name) = build_contact(&case, registry, min_radius)?;
     let (fluid, fluid_name) = build_fluid(&case, &state, registry)?;
     Ok(Simulation {
         state,
@@ -245,6 +239,60 @@ fn assemble(case: CaseFile, registry: &Registry) -> Result<Simulation, InputErro
             scenario: scenario_name,
         },
     })
+}
+
+/// Builds the chosen contact solver from `[contact.NAME]`. The tables of the solvers not
+/// chosen are checked too, so that switching `contact.solver` is the only edit a case
+/// needs and a typo in either table is still caught.
+fn build_contact(
+    case: &CaseFile,
+    registry: &Registry,
+    min_radius: f64,
+) -> Result<(Box<dyn ContactSolver>, String), InputError> {
+    let mut contact_table = case.contact.clone().unwrap_or_default();
+    let contact_name = plugin_name(&mut contact_table, "contact", "solver", Some("nscd"))?;
+    let chosen = lookup(&registry.contact, "contact.solver", &contact_name)?;
+    for (key, value) in &contact_table {
+        if !(registry.contact.contains_key(key.as_str()) && value.is_table()) {
+            return Err(InputError::at(
+                format!("contact.{key}"),
+                format!(
+                    "not a key of [contact]: a solver's parameters go in its own table, \
+                     [contact.{contact_name}] (solvers: {})",
+                    registry
+                        .contact
+                        .keys()
+                        .copied()
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
+        }
+    }
+    let empty = toml::Table::new();
+    let params_of = |name: &str| {
+        contact_table
+            .get(name)
+            .and_then(toml::Value::as_table)
+            .unwrap_or(&empty)
+    };
+    for (name, entry) in &registry.contact {
+        if *name != contact_name && contact_table.contains_key(*name) {
+            let section = format!("contact.{name}");
+            (entry.factory)(&ContactSetup {
+                params: params_of(name),
+                section: &section,
+                min_radius,
+            })?;
+        }
+    }
+    let section = format!("contact.{contact_name}");
+    let contact = (chosen.factory)(&ContactSetup {
+        params: params_of(&contact_name),
+        section: &section,
+        min_radius,
+    })?;
+    Ok((contact, contact_name))
 }
 
 fn build_fluid(

@@ -15,25 +15,25 @@ pub use solver::Nscd;
 
 /// Builds the solver from its `[contact]` section.
 pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputError> {
-    let params: NscdParams = plugin_params("contact", setup.params)?;
+    let params: NscdParams = plugin_params(setup.section, setup.params)?;
     let tolerance = params
         .tolerance
         .unwrap_or(DEFAULT_TOLERANCE_FRACTION * setup.min_radius);
     if !(tolerance > 0.0 && tolerance.is_finite()) {
         return Err(InputError::at(
-            "contact.tolerance",
+            format!("{}.tolerance", setup.section),
             format!("must be a positive length (m), got {tolerance}"),
         ));
     }
     if params.max_iterations == 0 {
         return Err(InputError::at(
-            "contact.max_iterations",
+            format!("{}.max_iterations", setup.section),
             "must be at least 1",
         ));
     }
     if !(params.relaxation > 0.0 && params.relaxation <= 1.0) {
         return Err(InputError::at(
-            "contact.relaxation",
+            format!("{}.relaxation", setup.section),
             format!("must be in (0, 1], got {}", params.relaxation),
         ));
     }
