@@ -71,6 +71,23 @@ pub struct FluidCoupling {
     pub fluid_velocity: Vec<Vec2>,
 }
 
+/// A nodal field of a fluid frame: `components` values per node (1 scalar, 2 vector).
+#[derive(Clone, Debug)]
+pub struct NodalField {
+    pub name: &'static str,
+    pub components: usize,
+    pub values: Vec<f64>,
+}
+
+/// What the fluid shows in ParaView: its triangle mesh and nodal fields.
+#[derive(Clone, Debug)]
+pub struct FluidFrame<'a> {
+    pub nodes: &'a [Vec2],
+    /// Counter-clockwise node triples.
+    pub triangles: &'a [[usize; 3]],
+    pub fields: Vec<NodalField>,
+}
+
 pub trait FluidSolver: Send {
     /// Advances the fluid one implicit step of `dt` for the grains of `state` and
     /// writes the per-grain coupling terms.
@@ -87,6 +104,11 @@ pub trait FluidSolver: Send {
     }
 
     fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
+
+    /// The mesh and fields for a `fluid.pvd` frame; `None` writes no fluid frames.
+    fn frame(&self) -> Option<FluidFrame<'_>> {
+        None
+    }
 }
 
 /// The state of one grain in the fluid, for a drag law.

@@ -22,7 +22,10 @@ pub struct FluidSetup<'a> {
     /// The `[fluid]` table, `solver` key removed.
     pub params: &'a toml::Table,
     pub state: &'a State,
-    pub drag: Box<dyn DragLaw>,
+    /// The `[drag]` law; `None` when the case has no `[drag]` table.
+    pub drag: Option<Box<dyn DragLaw>>,
+    /// Folder of the case file: relative paths in `[fluid]` (a mesh file) start here.
+    pub case_dir: &'a std::path::Path,
 }
 
 pub type ContactFactory = fn(&ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputError>;

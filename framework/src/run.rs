@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use crate::broadphase::CellGrid;
 use crate::output::{
-    PvdCollection, SeriesWriter, SolverStatistics, Summary, grains_vtu, walls_vtu,
+    PvdCollection, SeriesWriter, SolverStatistics, Summary, fluid_vtu, grains_vtu, walls_vtu,
 };
 use crate::plugin::Observation;
 use crate::setup::Simulation;
@@ -37,6 +37,7 @@ struct Outputs {
     steps: Option<SeriesWriter>,
     grains_pvd: Option<PvdCollection>,
     walls_pvd: Option<PvdCollection>,
+    fluid_pvd: Option<PvdCollection>,
     grid: CellGrid,
     pairs: Vec<(u32, u32)>,
     last_row: Vec<(String, Observation)>,
@@ -97,6 +98,8 @@ pub fn run(
             .then(|| PvdCollection::new(out_dir.join("grains.pvd"))),
         walls_pvd: (sim.settings.vtk && !sim.state.walls.is_empty())
             .then(|| PvdCollection::new(out_dir.join("walls.pvd"))),
+        fluid_pvd: (sim.settings.vtk && sim.fluid.as_ref().is_some_and(|f| f.frame().is_some()))
+            .then(|| PvdCollection::new(out_dir.join("fluid.pvd"))),
         grid: CellGrid::default(),
         pairs: Vec::new(),
         last_row: Vec::new(),
@@ -335,6 +338,12 @@ fn write_frame(
     }
     if let Some(pvd) = outputs.walls_pvd.as_mut() {
         pvd.add(state.time, &walls_vtu(&state.walls))?;
+    }
+    if let (Some(pvd), Some(frame)) = (
+        outputs.fluid_pvd.as_mut(),
+        sim.fluid.as_ref().and_then(|f| f.frame()),
+    ) {
+        pvd.add(state.time, &fluid_vtu(&frame))?;
     }
     outputs.last_row = outputs.names.iter().cloned().zip(values).collect();
     *interval = Interval::default();

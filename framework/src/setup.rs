@@ -106,10 +106,15 @@ fn positive(value: f64, key: &str) -> Result<f64, InputError> {
 /// Reads, checks and assembles a case. Errors carry the file and the key's line.
 pub fn build(source: &CaseSource, registry: &Registry) -> Result<Simulation, InputError> {
     let case = source.parse()?;
-    assemble(case, registry).map_err(|e| source.locate_error(e))
+    let case_dir = source.path.parent().unwrap_or(std::path::Path::new("."));
+    assemble(case, registry, case_dir).map_err(|e| source.locate_error(e))
 }
 
-fn assemble(case: CaseFile, registry: &Registry) -> Result<Simulation, InputError> {
+fn assemble(
+    case: CaseFile,
+    registry: &Registry,
+    case_dir: &std::path::Path,
+) -> Result<Simulation, InputError> {
     let section = &case.case;
     let settings = RunSettings {
         name: section.name.clone(),
@@ -226,7 +231,7 @@ fn assemble(case: CaseFile, registry: &Registry) -> Result<Simulation, InputErro
     };
 
     let (contact, contact_name) = build_contact(&case, registry, min_radius)?;
-    let (fluid, fluid_name) = build_fluid(&case, &state, registry)?;
+    let (fluid, fluid_name) = build_fluid(&case, &state, registry, case_dir)?;
     Ok(Simulation {
         state,
         settings,
@@ -299,6 +304,7 @@ fn build_fluid(
     case: &CaseFile,
     state: &State,
     registry: &Registry,
+    case_dir: &std::path::Path,
 ) -> Result<(Option<Box<dyn FluidSolver>>, String), InputError> {
     let mut fluid_table = case.fluid.clone().unwrap_or_default();
     let fluid_name = plugin_name(&mut fluid_table, "fluid", "solver", Some(NO_FLUID))?;
@@ -318,14 +324,20 @@ fn build_fluid(
         return Ok((None, fluid_name));
     }
     let fluid_entry = lookup(&registry.fluid, "fluid.solver", &fluid_name)?;
-    let mut drag_table = case.drag.clone().unwrap_or_default();
-    let drag_name = plugin_name(&mut drag_table, "drag", "law", None)?;
-    let drag_entry = lookup(&registry.drag, "drag.law", &drag_name)?;
-    let drag = (drag_entry.factory)(&drag_table)?;
+    let drag = match &case.drag {
+        Some(table) => {
+            let mut drag_table = table.clone();
+            let drag_name = plugin_name(&mut drag_table, "drag", "law", None)?;
+            let drag_entry = lookup(&registry.drag, "drag.law", &drag_name)?;
+            Some((drag_entry.factory)(&drag_table)?)
+        }
+        None => None,
+    };
     let fluid = (fluid_entry.factory)(FluidSetup {
         params: &fluid_table,
         state,
         drag,
+        case_dir,
     })?;
     Ok((Some(fluid), fluid_name))
 }

@@ -1,4 +1,4 @@
-//! The output contract: `summary.json`, `series.csv`, ParaView `grains.pvd` + `.vtu`.
+//! The output contract: `summary.json`, `series.csv`, ParaView `grains.pvd`, `walls.pvd`, `fluid.pvd` + `.vtu`.
 
 mod series;
 mod summary;
@@ -6,4 +6,4 @@ mod vtk;
 
 pub use series::SeriesWriter;
 pub use summary::{SolverStatistics, Summary};
-pub use vtk::{PvdCollection, grains_vtu, walls_vtu};
+pub use vtk::{PvdCollection, fluid_vtu, grains_vtu, walls_vtu};

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use crate::RunError;
 use crate::model::{Grains, Wall, WallShape};
+use crate::plugin::FluidFrame;
 
 fn write_file(path: &Path, text: &str) -> Result<(), RunError> {
     std::fs::write(path, text).map_err(|e| RunError::io(path, e))
@@ -126,6 +127,47 @@ pub fn walls_vtu(walls: &[Wall]) -> String {
     xml.push_str("</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">");
     cells.iter().for_each(|_| xml.push_str("4 "));
     xml.push_str("</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
+    xml
+}
+
+/// The fluid mesh as triangles with its nodal fields (vectors padded to 3 components).
+pub fn fluid_vtu(frame: &FluidFrame<'_>) -> String {
+    let (n, cells) = (frame.nodes.len(), frame.triangles.len());
+    let mut xml = String::with_capacity(60 * (n + cells) * (2 + frame.fields.len()) + 1000);
+    let _ = writeln!(
+        xml,
+        "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n<UnstructuredGrid>\n<Piece NumberOfPoints=\"{n}\" NumberOfCells=\"{cells}\">"
+    );
+    xml.push_str("<Points>\n");
+    data_array(
+        &mut xml,
+        "Points",
+        3,
+        frame.nodes.iter().flat_map(|p| [p.x, p.y, 0.0]),
+    );
+    xml.push_str(
+        "</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">",
+    );
+    for t in frame.triangles {
+        let _ = write!(xml, "{} {} {} ", t[0], t[1], t[2]);
+    }
+    xml.push_str("</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">");
+    (1..=cells).for_each(|c| {
+        let _ = write!(xml, "{} ", 3 * c);
+    });
+    xml.push_str("</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">");
+    (0..cells).for_each(|_| xml.push_str("5 "));
+    xml.push_str("</DataArray>\n</Cells>\n<PointData>\n");
+    for field in &frame.fields {
+        let c = field.components;
+        let padded = if c == 2 { 3 } else { c };
+        let values = field
+            .values
+            .chunks(c)
+            .flat_map(|v| (0..padded).map(move |k| v.get(k).copied().unwrap_or(0.0)));
+        data_array(&mut xml, field.name, padded, values);
+    }
+    xml.push_str("</PointData>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n");
     xml
 }
 

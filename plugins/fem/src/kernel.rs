@@ -1,0 +1,323 @@
+//! The element residual and Jacobian of the stabilised P1-P1 volume-averaged
+//! Navier–Stokes equations (seed, section 2), implicit Euler in time:
+//!
+//!   ρ (∂u/∂t + ∇·(u u / φ)) = ∇·(2 μ φ d(u) − p I) + f + φ ρ g,   ∂φ/∂t + ∇·u = 0,
+//!
+//! u the superficial velocity, φ the porosity (nodal, P1), f the force density of the
+//! grains (or of a fixed bed: Ergun, ORACLES.md §5) on the fluid. The convective term is
+//! written (u·∇)(u/φ) + (u/φ) ∇·u with ∇·u replaced by −∂φ/∂t, its exact value: for φ = 1
+//! this is the usual advective form. P1 has no second derivatives, so the strong residual
+//! used by SUPG/PSPG has no viscous term.
+//!
+//! Stabilisation (Tezduyar): SUPG and PSPG with
+//! τ = [(2/dt)² + (2|w|/h)² + (4ν/h²)² + σ²]^(−1/2) (σ the bed drag rate, 0 without a bed), w = u/φ the interstitial velocity at the
+//! centroid, h = 2 √(area/π); LSIC with τ_c = |w| h min(|w| h / (6ν), 1/2).
+//! τ, τ_c and the SUPG advecting velocity are evaluated at a Newton iterate and held
+//! while the Jacobian is formed (the Jacobian is exact for them held): the solver
+//! refreshes them while Newton is far from converged and then holds them, so that the
+//! last iterations converge quadratically (`crate::solver`).
+
+use sablier_framework::Vec2;
+
+use crate::element::{P1Triangle, QUADRATURE};
+
+/// Material constants and the step.
+#[derive(Clone, Copy, Debug)]
+pub struct StepConstants {
+    pub density: f64,
+    pub viscosity: f64,
+    pub gravity: Vec2,
+    pub dt: f64,
+    /// Grain diameter of a fixed bed whose Ergun drag acts where φ < 1; `None`: no bed.
+    pub bed_grain_diameter: Option<f64>,
+}
+
+/// Nodal values of one triangle.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ElementState {
+    pub velocity: [Vec2; 3],
+    pub velocity_old: [Vec2; 3],
+    pub pressure: [f64; 3],
+    pub porosity: [f64; 3],
+    pub porosity_old: [f64; 3],
+    /// Force density of the grains on the fluid (N/m³).
+    pub force: [Vec2; 3],
+}
+
+/// Local dofs: 3 a + c, c = 0, 1 velocity components, 2 pressure.
+pub type ElementVector = [f64; 9];
+pub type ElementMatrix = [[f64; 9]; 9];
+
+/// Ergun resistance of a fixed bed, f = −(k0 + k1 |u|) u: (k0, k1).
+pub fn ergun_resistance(porosity: f64, diameter: f64, density: f64, viscosity: f64) -> (f64, f64) {
+    let solid = 1.0 - porosity;
+    let cube = porosity.powi(3);
+    (
+        150.0 * viscosity * solid * solid / (cube * diameter * diameter),
+        1.75 * density * solid / (cube * diameter),
+    )
+}
+
+/// What the Jacobian holds fixed: τ (SUPG/PSPG), τ_c (LSIC) and the nodal advecting
+/// (interstitial) velocity u/φ of the SUPG test function, from one Newton iterate.
+#[derive(Clone, Copy, Debug)]
+pub struct Stabilisation {
+    pub tau: f64,
+    pub tau_c: f64,
+    pub advecting: [Vec2; 3],
+}
+
+impl Stabilisation {
+    pub fn new(tri: &P1Triangle, state: &ElementState, c: &StepConstants) -> Self {
+        let advecting: [Vec2; 3] = std::array::from_fn(|a| state.velocity[a] / state.porosity[a]);
+        let speed = (advecting.iter().sum::<Vec2>() / 3.0).norm();
+        let nu = c.viscosity / c.density;
+        let h = tri.h;
+        // The bed drag is a reaction term σ u, σ = k / ρ (1/s): it enters τ beside the
+        // inertial, advective and viscous rates (Codina, CMAME 190, 2001), or PSPG and
+        // SUPG would weigh a drag a thousand times the inertia with the inertial τ.
+        let porosity = state.porosity.iter().sum::<f64>() / 3.0;
+        let reaction = match c.bed_grain_diameter {
+            Some(d) if porosity < 1.0 => {
+                let (k0, k1) = ergun_resistance(porosity, d, c.density, c.viscosity);
+                (k0 + k1 * speed * porosity) / c.density
+            }
+            _ => 0.0,
+        };
+        let tau = ((2.0 / c.dt).powi(2)
+            + (2.0 * speed / h).powi(2)
+            + (4.0 * nu / (h * h)).powi(2)
+            + reaction.powi(2))
+        .powf(-0.5);
+        let tau_c = speed * h * (speed * h / (6.0 * nu)).min(0.5);
+        Stabilisation {
+            tau,
+            tau_c,
+            advecting,
+        }
+    }
+}
+
+/// Adds the triangle's residual and Jacobian to `residual` and `jacobian` (zeroed by
+/// the caller).
+// Index loops follow the tensor notation of the equations (a, b nodes; i, j, k axes).
+#[allow(clippy::needless_range_loop)]
+pub fn element_system(
+    tri: &P1Triangle,
+    state: &ElementState,
+    c: &StepConstants,
+    stab: &Stabilisation,
+    residual: &mut ElementVector,
+    jacobian: &mut ElementMatrix,
+) {
+    let (rho, mu, dt) = (c.density, c.viscosity, c.dt);
+    let g = &tri.grad;
+    // ∂_j u_i, constant over the triangle.
+    let mut grad_u = [[0.0; 2]; 2];
+    for a in 0..3 {
+        for i in 0..2 {
+            for j in 0..2 {
+                grad_u[i][j] += state.velocity[a][i] * g[a][j];
+            }
+        }
+    }
+    let grad_phi: Vec2 = (0..3).map(|a| state.porosity[a] * g[a]).sum();
+    let grad_p: Vec2 = (0..3).map(|a| state.pressure[a] * g[a]).sum();
+    let div_u = grad_u[0][0] + grad_u[1][1];
+    let (tau, tau_c) = (stab.tau, stab.tau_c);
+    let weight = tri.area / 3.0;
+    for n in QUADRATURE {
+        let at = |v: &[Vec2; 3]| n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
+        let at_s = |v: &[f64; 3]| n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
+        let (u, u_old, f) = (
+            at(&state.velocity),
+            at(&state.velocity_old),
+            at(&state.force),
+        );
+        let (phi, p) = (at_s(&state.porosity), at_s(&state.pressure));
+        let dphi_dt = (phi - at_s(&state.porosity_old)) / dt;
+        let u_grad_phi = u.dot(&grad_phi);
+        let grad_u_u = Vec2::new(
+            grad_u[0][0] * u.x + grad_u[0][1] * u.y,
+            grad_u[1][0] * u.x + grad_u[1][1] * u.y,
+        );
+        let convection = grad_u_u / phi - u * (u_grad_phi / (phi * phi));
+        let (k0, k1) = match c.bed_grain_diameter {
+            Some(d) if phi < 1.0 => ergun_resistance(phi, d, rho, mu),
+            _ => (0.0, 0.0),
+        };
+        let speed = u.norm();
+        let resistance = k0 + k1 * speed;
+        // Momentum equation without the viscous and pressure-gradient terms of the weak form.
+        let local =
+            rho * ((u - u_old) / dt + convection) - phi * rho * c.gravity - f + resistance * u;
+        let strong = local + grad_p;
+        let advecting = at(&stab.advecting);
+        let supg: [f64; 3] = std::array::from_fn(|a| tau * advecting.dot(&g[a]));
+        for a in 0..3 {
+            for i in 0..2 {
+                let viscous = mu
+                    * phi
+                    * (0..2)
+                        .map(|j| (grad_u[i][j] + grad_u[j][i]) * g[a][j])
+                        .sum::<f64>();
+                residual[3 * a + i] += weight
+                    * (local[i] * n[a] + viscous - p * g[a][i]
+                        + supg[a] * strong[i]
+                        + rho * tau_c * g[a][i] * (div_u + dphi_dt));
+            }
+            residual[3 * a + 2] +=
+                weight * (n[a] * (dphi_dt + div_u) + tau / rho * g[a].dot(&strong));
+        }
+        // d strong_i / d u_{b,k}.
+        let d_strong = |b: usize, i: usize, k: usize| {
+            let delta = if i == k { 1.0 } else { 0.0 };
+            let d_convection = (delta * g[b].dot(&u) + grad_u[i][k] * n[b]) / phi
+                - (delta * n[b] * u_grad_phi + u[i] * n[b] * grad_phi[k]) / (phi * phi);
+            let d_drag = resistance * delta * n[b]
+                + if speed > 0.0 {
+                    k1 * u[i] * u[k] / speed * n[b]
+                } else {
+                    0.0
+                };
+            rho * (delta * n[b] / dt + d_convection) + d_drag
+        };
+        for a in 0..3 {
+            for b in 0..3 {
+                let gg = g[a].dot(&g[b]);
+                for k in 0..2 {
+                    let d0 = d_strong(b, 0, k);
+                    let d1 = d_strong(b, 1, k);
+                    for (i, d) in [(0, d0), (1, d1)] {
+                        let delta = if i == k { 1.0 } else { 0.0 };
+                        jacobian[3 * a + i][3 * b + k] += weight
+                            * (d * n[a]
+                                + mu * phi * (delta * gg + g[b][i] * g[a][k])
+                                + supg[a] * d
+                                + rho * tau_c * g[a][i] * g[b][k]);
+                    }
+                    jacobian[3 * a + 2][3 * b + k] +=
+                        weight * (n[a] * g[b][k] + tau / rho * (g[a][0] * d0 + g[a][1] * d1));
+                }
+                for i in 0..2 {
+                    jacobian[3 * a + i][3 * b + 2] +=
+                        weight * (-n[b] * g[a][i] + supg[a] * g[b][i]);
+                }
+                jacobian[3 * a + 2][3 * b + 2] += weight * tau / rho * gg;
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn setup() -> (P1Triangle, ElementState, StepConstants) {
+        let points = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.02, 0.003),
+            Vec2::new(0.004, 0.018),
+        ];
+        let tri = P1Triangle::new(&points, [0, 1, 2]);
+        let state = ElementState {
+            velocity: [
+                Vec2::new(0.3, -0.1),
+                Vec2::new(0.5, 0.2),
+                Vec2::new(-0.2, 0.4),
+            ],
+            velocity_old: [
+                Vec2::new(0.25, 0.0),
+                Vec2::new(0.4, 0.1),
+                Vec2::new(0.0, 0.3),
+            ],
+            pressure: [10.0, -4.0, 3.0],
+            porosity: [0.9, 0.6, 0.75],
+            porosity_old: [0.85, 0.65, 0.7],
+            force: [
+                Vec2::new(1.0, 2.0),
+                Vec2::new(-3.0, 0.5),
+                Vec2::new(0.0, 1.0),
+            ],
+        };
+        let c = StepConstants {
+            density: 1000.0,
+            viscosity: 0.05,
+            gravity: Vec2::new(0.0, -9.81),
+            dt: 1e-3,
+            bed_grain_diameter: Some(1e-3),
+        };
+        (tri, state, c)
+    }
+
+    fn residual_of(
+        tri: &P1Triangle,
+        state: &ElementState,
+        c: &StepConstants,
+        stab: &Stabilisation,
+    ) -> ElementVector {
+        let mut r = [0.0; 9];
+        element_system(tri, state, c, stab, &mut r, &mut [[0.0; 9]; 9]);
+        r
+    }
+
+    /// The Jacobian is the derivative of the residual at frozen stabilisation: central
+    /// differences agree to 1e-6 of the column scale. A wrong sign or a dropped term in
+    /// any block (convection, drag, SUPG, PSPG, LSIC, viscous) fails this.
+    #[test]
+    #[allow(clippy::needless_range_loop)]
+    fn jacobian_matches_finite_differences() {
+        let (tri, state, c) = setup();
+        let stab = Stabilisation::new(&tri, &state, &c);
+        let mut jacobian = [[0.0; 9]; 9];
+        element_system(&tri, &state, &c, &stab, &mut [0.0; 9], &mut jacobian);
+        for col in 0..9 {
+            let (a, comp) = (col / 3, col % 3);
+            let step = if comp == 2 { 1e-3 } else { 1e-6 };
+            let shifted = |sign: f64| {
+                let mut s = state;
+                if comp == 2 {
+                    s.pressure[a] += sign * step;
+                } else {
+                    s.velocity[a][comp] += sign * step;
+                }
+                residual_of(&tri, &s, &c, &stab)
+            };
+            let (plus, minus) = (shifted(1.0), shifted(-1.0));
+            let scale = (0..9)
+                .map(|row| jacobian[row][col].abs())
+                .fold(0.0, f64::max);
+            for row in 0..9 {
+                let fd = (plus[row] - minus[row]) / (2.0 * step);
+                assert!(
+                    (fd - jacobian[row][col]).abs() <= 1e-6 * scale,
+                    "J[{row}][{col}] = {} but finite differences give {fd}",
+                    jacobian[row][col]
+                );
+            }
+        }
+    }
+
+    /// Fluid at rest under hydrostatic pressure (φ = 1, no bed, no grains).
+    #[test]
+    fn hydrostatic_rest_has_zero_residual() {
+        let (tri, mut state, mut c) = setup();
+        c.bed_grain_diameter = None;
+        state.velocity = [Vec2::zeros(); 3];
+        state.velocity_old = state.velocity;
+        state.porosity = [1.0; 3];
+        state.porosity_old = state.porosity;
+        state.force = [Vec2::zeros(); 3];
+        let points = [
+            Vec2::new(0.0, 0.0),
+            Vec2::new(0.02, 0.003),
+            Vec2::new(0.004, 0.018),
+        ];
+        state.pressure = points.map(|x| c.density * c.gravity.dot(&x));
+        let stab = Stabilisation::new(&tri, &state, &c);
+        let r = residual_of(&tri, &state, &c, &stab);
+        // The strong residual vanishes, so the continuity rows (Galerkin ∇·u plus PSPG)
+        // are exactly zero; a sign error between ∇p and φ ρ g in PSPG would not be.
+        assert!((0..3).all(|a| r[3 * a + 2].abs() < 1e-15), "{r:?}");
+    }
+}

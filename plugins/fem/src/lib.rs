@@ -1,0 +1,27 @@
+//! The FEM fluid solver: stabilised P1-P1 volume-averaged Navier–Stokes on triangle
+//! meshes, implicit Euler with Newton iterations, sparse LU from faer.
+
+pub mod assembly;
+pub mod boundary;
+pub mod element;
+pub mod expr;
+pub mod kernel;
+pub mod params;
+pub mod pattern;
+pub mod solver;
+
+pub use solver::{FemSolver, FluidConstants, NewtonSettings, StepReport};
+mod mesh_shim;
+pub mod observe;
+pub mod plugin;
+
+use mesh_shim::mesh_from_table;
+use sablier_framework::Registry;
+
+pub fn register(registry: &mut Registry) {
+    registry.add_fluid(
+        "fem",
+        "stabilised P1-P1 volume-averaged Navier–Stokes (SUPG/PSPG/LSIC), implicit Euler, Newton, faer LU",
+        plugin::build,
+    );
+}

@@ -1,0 +1,114 @@
+//! The `[fluid]` table of `solver = "fem"`.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+/// `[fluid]` with `solver = "fem"`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FemParams {
+    /// Fluid density ρ (kg/m³). Required.
+    pub density: f64,
+    /// Dynamic viscosity μ (Pa s). Required.
+    pub viscosity: f64,
+    /// The mesh: `[fluid.mesh]`, see sablier-mesh.
+    pub mesh: toml::Table,
+    /// One condition per boundary tag of the mesh: `[fluid.boundaries]`.
+    pub boundaries: BTreeMap<String, BoundarySpec>,
+    /// Newton iterations per time step. Default 10; 1 is one Newton step per time step
+    /// (no convergence test).
+    #[serde(default = "default_newton_iterations")]
+    pub newton_iterations: usize,
+    /// Newton stops when the largest velocity correction is below this fraction of the
+    /// largest velocity (or of 1 m/s when the fluid is at rest). Default 1e-8.
+    #[serde(default = "default_newton_tolerance")]
+    pub newton_tolerance: f64,
+    /// A fixed porosity field (this fluid side of the coupling).
+    #[serde(default)]
+    pub porosity: PorositySpec,
+    /// Points where velocity and pressure are written to `series.csv`
+    /// (`fluid.probe.K.ux`, `.uy`, `.p`). Default none.
+    #[serde(default)]
+    pub probes: Vec<[f64; 2]>,
+    /// Initial velocity, uniform. Default [0, 0].
+    #[serde(default)]
+    pub initial_velocity: [f64; 2],
+}
+
+fn default_newton_iterations() -> usize {
+    10
+}
+
+fn default_newton_tolerance() -> f64 {
+    1e-8
+}
+
+/// A boundary condition.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum BoundarySpec {
+    /// No-slip wall, u = 0.
+    Wall {},
+    /// Imposed velocity: exactly one of `value`, `expression`, `profile`.
+    Velocity {
+        value: Option<[f64; 2]>,
+        /// Two expressions of x and y, e.g. `["6 * y * (1 - y)", "0"]`.
+        expression: Option<[String; 2]>,
+        profile: Option<Profile>,
+    },
+    /// Open boundary with imposed pressure (traction −p n). Default 0.
+    Pressure {
+        #[serde(default)]
+        value: f64,
+    },
+    /// Slip/symmetry: u·n = 0, no tangential traction.
+    Slip {},
+}
+
+/// A velocity table along one coordinate, linearly interpolated.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Profile {
+    /// `"x"` or `"y"`.
+    pub along: String,
+    /// Rows [s, ux, uy], s increasing.
+    pub points: Vec<[f64; 3]>,
+}
+
+/// Porosity: `default` everywhere except in `regions`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PorositySpec {
+    /// Default 1 (clear fluid).
+    #[serde(default = "one")]
+    pub default: f64,
+    #[serde(default)]
+    pub regions: Vec<PorousRegion>,
+    /// Grain diameter (m) of a fixed bed: where φ < 1 the fluid feels the Ergun drag
+    /// (ORACLES.md §5). Default none: porosity without a bed drag.
+    pub bed_grain_diameter: Option<f64>,
+}
+
+impl Default for PorositySpec {
+    fn default() -> Self {
+        PorositySpec {
+            default: 1.0,
+            regions: Vec::new(),
+            bed_grain_diameter: None,
+        }
+    }
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+/// A rectangle of uniform porosity; nodes on its edges belong to it.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PorousRegion {
+    pub min: [f64; 2],
+    pub max: [f64; 2],
+    pub porosity: f64,
+}

@@ -1,0 +1,185 @@
+//! `fluid.solver = "fem"`: the case-file side of the solver and the `FluidSolver` trait.
+
+use sablier_framework::config::plugin_params;
+use sablier_framework::registry::FluidSetup;
+use sablier_framework::{
+    FluidCoupling, FluidFrame, FluidSolver, InputError, NodalField, Observation, RunError, State,
+    Vec2,
+};
+
+use crate::assembly::Fields;
+use crate::boundary::resolve;
+use crate::observe::{Probe, observable_names, observe};
+use crate::params::{FemParams, PorositySpec};
+use crate::{FemSolver, FluidConstants, NewtonSettings};
+
+const SECTION: &str = "fluid";
+
+/// The FEM solver as the framework sees it.
+pub struct FemFluid {
+    pub solver: FemSolver,
+    probes: Vec<Probe>,
+}
+
+pub fn build(setup: FluidSetup<'_>) -> Result<Box<dyn FluidSolver>, InputError> {
+    if !setup.state.grains.is_empty() {
+        return Err(InputError::at(
+            "fluid.solver",
+            "the fem fluid does not yet couple to grains (the drag/coupling issue): a case with \
+             a fem fluid has no grains for now",
+        ));
+    }
+    Ok(Box::new(FemFluid::from_params(
+        setup.params,
+        setup.state.gravity,
+        setup.case_dir,
+    )?))
+}
+
+fn positive(value: f64, key: &str) -> Result<f64, InputError> {
+    if value > 0.0 && value.is_finite() {
+        Ok(value)
+    } else {
+        Err(InputError::at(
+            format!("{SECTION}.{key}"),
+            format!("must be positive and finite, got {value}"),
+        ))
+    }
+}
+
+impl FemFluid {
+    pub fn from_params(
+        table: &toml::Table,
+        gravity: Vec2,
+        case_dir: &std::path::Path,
+    ) -> Result<FemFluid, InputError> {
+        let params: FemParams = plugin_params(SECTION, table)?;
+        let density = positive(params.density, "density")?;
+        let viscosity = positive(params.viscosity, "viscosity")?;
+        let newton_tolerance = positive(params.newton_tolerance, "newton_tolerance")?;
+        if params.newton_iterations == 0 {
+            return Err(InputError::at(
+                "fluid.newton_iterations",
+                "must be at least 1",
+            ));
+        }
+        let mesh = crate::mesh_from_table(&params.mesh, "fluid.mesh", case_dir)?;
+        let conditions = resolve(&mesh, &params.boundaries, SECTION)?;
+        let porosity = porosity_field(&params.porosity, mesh.nodes())?;
+        let n = mesh.nodes().len();
+        let fields = Fields {
+            velocity: vec![Vec2::from(params.initial_velocity); n],
+            pressure: vec![0.0; n],
+            porosity,
+            force: vec![Vec2::zeros(); n],
+        };
+        let constants = FluidConstants {
+            density,
+            viscosity,
+            gravity,
+            bed_grain_diameter: match params.porosity.bed_grain_diameter {
+                Some(d) => Some(positive(d, "porosity.bed_grain_diameter")?),
+                None => None,
+            },
+        };
+        let newton = NewtonSettings {
+            max_iterations: params.newton_iterations,
+            tolerance: newton_tolerance,
+        };
+        let solver = FemSolver::new(mesh, conditions, constants, newton, fields)
+            .map_err(|m| InputError::at("fluid.mesh", m))?;
+        let probes = params
+            .probes
+            .iter()
+            .enumerate()
+            .map(|(k, p)| {
+                Probe::locate(&solver.triangles, solver.mesh.nodes(), Vec2::from(*p)).ok_or_else(
+                    || InputError::at(format!("fluid.probes[{k}]"), "outside the fluid mesh"),
+                )
+            })
+            .collect::<Result<_, _>>()?;
+        Ok(FemFluid { solver, probes })
+    }
+}
+
+fn porosity_field(spec: &PorositySpec, nodes: &[Vec2]) -> Result<Vec<f64>, InputError> {
+    let valid = |phi: f64, key: String| {
+        if phi > 0.0 && phi <= 1.0 {
+            Ok(phi)
+        } else {
+            Err(InputError::at(
+                key,
+                format!("a porosity is in (0, 1], got {phi}"),
+            ))
+        }
+    };
+    let default = valid(spec.default, "fluid.porosity.default".into())?;
+    for (k, region) in spec.regions.iter().enumerate() {
+        valid(
+            region.porosity,
+            format!("fluid.porosity.regions[{k}].porosity"),
+        )?;
+        if !(region.min[0] < region.max[0] && region.min[1] < region.max[1]) {
+            return Err(InputError::at(
+                format!("fluid.porosity.regions[{k}]"),
+                "min must be below max on both axes",
+            ));
+        }
+    }
+    Ok(nodes
+        .iter()
+        .map(|x| {
+            // The last region holding the node wins; the edges of a region belong to it.
+            let tol = 1e-12 * (1.0 + x.norm());
+            spec.regions
+                .iter()
+                .rev()
+                .find(|r| (0..2).all(|c| x[c] >= r.min[c] - tol && x[c] <= r.max[c] + tol))
+                .map_or(default, |r| r.porosity)
+        })
+        .collect())
+}
+
+impl FluidSolver for FemFluid {
+    fn advance(
+        &mut self,
+        _state: &State,
+        dt: f64,
+        _coupling: &mut FluidCoupling,
+    ) -> Result<(), RunError> {
+        self.solver.step(dt).map(|_| ())
+    }
+
+    fn observable_names(&self) -> Vec<String> {
+        observable_names(self.solver.mesh.tags(), self.probes.len())
+    }
+
+    fn observe(&mut self, _state: &State, values: &mut Vec<Observation>) {
+        observe(&self.solver, &self.probes, values);
+    }
+
+    fn frame(&self) -> Option<FluidFrame<'_>> {
+        let f = &self.solver.fields;
+        Some(FluidFrame {
+            nodes: self.solver.mesh.nodes(),
+            triangles: self.solver.mesh.triangles(),
+            fields: vec![
+                NodalField {
+                    name: "velocity",
+                    components: 2,
+                    values: f.velocity.iter().flat_map(|u| [u.x, u.y]).collect(),
+                },
+                NodalField {
+                    name: "pressure",
+                    components: 1,
+                    values: f.pressure.clone(),
+                },
+                NodalField {
+                    name: "porosity",
+                    components: 1,
+                    values: f.porosity.clone(),
+                },
+            ],
+        })
+    }
+}

@@ -1,0 +1,229 @@
+//! The FEM fluid solver: one implicit Euler step of the volume-averaged equations,
+//! Newton iterations on the coupled (u, p) system, sparse LU with the symbolic
+//! factorisation computed once per mesh.
+
+use std::time::Instant;
+
+use faer::MatMut;
+use faer::linalg::solvers::Solve;
+use faer::sparse::SparseColMat;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use sablier_framework::{RunError, Vec2};
+use sablier_mesh::Mesh;
+
+use crate::assembly::{Fields, Iterate, Previous, System, assemble};
+use crate::boundary::Conditions;
+use crate::element::P1Triangle;
+use crate::kernel::StepConstants;
+use crate::pattern::Pattern;
+
+/// Newton refreshes τ from its iterate while the relative correction is above this,
+/// then holds it: the held system's Jacobian is exact, so the last iterations converge
+/// quadratically, while τ still follows the solution of the step.
+const STABILISATION_HELD_BELOW: f64 = 1e-3;
+
+/// Fluid constants.
+#[derive(Clone, Copy, Debug)]
+pub struct FluidConstants {
+    pub density: f64,
+    pub viscosity: f64,
+    pub gravity: Vec2,
+    /// Grain diameter of a fixed bed (Ergun drag where φ < 1); `None`: no bed.
+    pub bed_grain_diameter: Option<f64>,
+}
+
+/// Newton iteration control.
+#[derive(Clone, Copy, Debug)]
+pub struct NewtonSettings {
+    /// Iterations per step; 1 is one Newton step per time step, unchecked. Default 10.
+    pub max_iterations: usize,
+    /// Largest velocity (pressure) correction relative to the largest velocity
+    /// (pressure). Default 1e-8.
+    pub tolerance: f64,
+}
+
+impl Default for NewtonSettings {
+    fn default() -> Self {
+        NewtonSettings {
+            max_iterations: 10,
+            tolerance: 1e-8,
+        }
+    }
+}
+
+/// What the last step did, and where its time went (s).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct StepReport {
+    pub iterations: usize,
+    /// Relative size of the last velocity correction.
+    pub correction: f64,
+    pub assembly_time: f64,
+    pub factorisation_time: f64,
+    pub solve_time: f64,
+}
+
+pub struct FemSolver {
+    pub mesh: Mesh,
+    pub triangles: Vec<P1Triangle>,
+    pub conditions: Conditions,
+    pub constants: FluidConstants,
+    pub newton: NewtonSettings,
+    pub fields: Fields,
+    pattern: Pattern,
+    symbolic_lu: SymbolicLu<usize>,
+    matrix: SparseColMat<usize, f64>,
+    system: System,
+    previous_velocity: Vec<Vec2>,
+    previous_porosity: Vec<f64>,
+    correction: Vec<f64>,
+    pub last: StepReport,
+}
+
+impl FemSolver {
+    /// A fluid at rest (or at `fields`' values) on `mesh`.
+    pub fn new(
+        mesh: Mesh,
+        conditions: Conditions,
+        constants: FluidConstants,
+        newton: NewtonSettings,
+        fields: Fields,
+    ) -> Result<Self, String> {
+        let triangles: Vec<P1Triangle> = mesh
+            .triangles()
+            .iter()
+            .map(|&t| P1Triangle::new(mesh.nodes(), t))
+            .collect();
+        let pattern = Pattern::new(mesh.nodes().len(), mesh.triangles());
+        let symbolic_lu = SymbolicLu::try_new(pattern.symbolic.as_ref())
+            .map_err(|e| format!("symbolic LU factorisation failed: {e:?}"))?;
+        let matrix = SparseColMat::new(
+            pattern.symbolic.clone(),
+            vec![0.0; pattern.symbolic.row_idx().len()],
+        );
+        let system = System::new(&pattern);
+        Ok(FemSolver {
+            previous_velocity: fields.velocity.clone(),
+            previous_porosity: fields.porosity.clone(),
+            correction: vec![0.0; 3 * mesh.nodes().len()],
+            mesh,
+            triangles,
+            conditions,
+            constants,
+            newton,
+            fields,
+            pattern,
+            symbolic_lu,
+            matrix,
+            system,
+            last: StepReport::default(),
+        })
+    }
+
+    /// One implicit Euler step of `dt` from the current fields.
+    pub fn step(&mut self, dt: f64) -> Result<StepReport, RunError> {
+        self.previous_velocity.clone_from(&self.fields.velocity);
+        self.previous_porosity.clone_from(&self.fields.porosity);
+        let constants = StepConstants {
+            density: self.constants.density,
+            viscosity: self.constants.viscosity,
+            gravity: self.constants.gravity,
+            dt,
+            bed_grain_diameter: self.constants.bed_grain_diameter,
+        };
+        let mut report = StepReport::default();
+        for iteration in 1..=self.newton.max_iterations {
+            let clock = Instant::now();
+            assemble(
+                &self.pattern,
+                &self.triangles,
+                &Iterate {
+                    fields: &self.fields,
+                    previous: Previous {
+                        velocity: &self.previous_velocity,
+                        porosity: &self.previous_porosity,
+                    },
+                    constants: &constants,
+                    conditions: &self.conditions,
+                    refresh_stabilisation: iteration == 1
+                        || report.correction > STABILISATION_HELD_BELOW,
+                },
+                self.matrix.val_mut(),
+                &mut self.system,
+            );
+            report.assembly_time += clock.elapsed().as_secs_f64();
+            let clock = Instant::now();
+            let lu = Lu::try_new_with_symbolic(self.symbolic_lu.clone(), self.matrix.as_ref())
+                .map_err(|e| stage(format!("LU factorisation failed ({e:?}): singular system")))?;
+            report.factorisation_time += clock.elapsed().as_secs_f64();
+            let clock = Instant::now();
+            for (c, r) in self.correction.iter_mut().zip(&self.system.residual) {
+                *c = -r;
+            }
+            let n = self.correction.len();
+            lu.solve_in_place(MatMut::from_column_major_slice_mut(
+                &mut self.correction,
+                n,
+                1,
+            ));
+            report.solve_time += clock.elapsed().as_secs_f64();
+            report.iterations = iteration;
+            report.correction = self.apply_correction()?;
+            if report.correction <= self.newton.tolerance {
+                break;
+            }
+            if iteration == self.newton.max_iterations && self.newton.max_iterations > 1 {
+                return Err(stage(format!(
+                    "Newton did not converge in {iteration} iterations: relative correction {:.3e} > tolerance {:.3e}; raise fluid.newton_iterations or lower case.dt_max",
+                    report.correction, self.newton.tolerance
+                )));
+            }
+        }
+        self.last = report;
+        Ok(report)
+    }
+
+    /// Adds the Newton correction; returns its size relative to the fields.
+    fn apply_correction(&mut self) -> Result<f64, RunError> {
+        let (mut du, mut dp, mut u, mut p) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for (node, d) in self.correction.chunks_exact(3).enumerate() {
+            if !d.iter().all(|v| v.is_finite()) {
+                return Err(stage(format!(
+                    "the Newton correction is not finite at node {node}"
+                )));
+            }
+            self.fields.velocity[node] += Vec2::new(d[0], d[1]);
+            self.fields.pressure[node] += d[2];
+            du = du.max(d[0].abs().max(d[1].abs()));
+            dp = dp.max(d[2].abs());
+            u = u.max(self.fields.velocity[node].abs().max());
+            p = p.max(self.fields.pressure[node].abs());
+        }
+        // Pressure relative to its own size, or to the dynamic pressure ρ u² where the
+        // pressure is nearly zero (a uniform stream).
+        let p = p.max(self.constants.density * u * u);
+        let relative = |d: f64, scale: f64| {
+            if d == 0.0 {
+                0.0
+            } else {
+                d / scale.max(f64::MIN_POSITIVE)
+            }
+        };
+        Ok(relative(du, u).max(relative(dp, p)))
+    }
+
+    /// The traction the fluid exerts on the boundary nodes owned by `tag`, summed (N per
+    /// unit depth): minus the reactions of the last assembly.
+    pub fn reaction_force(&self, tag: usize) -> Vec2 {
+        (0..self.mesh.nodes().len())
+            .filter(|&n| self.conditions.owner[n] == Some(tag))
+            .map(|n| -self.system.reaction[n])
+            .sum()
+    }
+}
+
+fn stage(message: String) -> RunError {
+    RunError::Stage {
+        stage: "fluid step",
+        message,
+    }
+}

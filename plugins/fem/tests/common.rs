@@ -1,0 +1,34 @@
+//! Shared by the FEM tests: build the solver from a shipped case's `[fluid]` table.
+
+use std::path::{Path, PathBuf};
+
+use sablier_fem::plugin::FemFluid;
+use sablier_framework::Vec2;
+
+pub fn case_path(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../cases")
+        .join(name)
+}
+
+/// The `[fluid]` table of a case, `solver` removed, with `edit` applied.
+pub fn fluid_table(case: &str, edit: impl FnOnce(&mut toml::Table)) -> toml::Table {
+    let text = std::fs::read_to_string(case_path(case)).expect("case file");
+    let doc: toml::Table = text.parse().expect("valid TOML");
+    let mut fluid = doc["fluid"].as_table().expect("[fluid]").clone();
+    fluid.remove("solver");
+    edit(&mut fluid);
+    fluid
+}
+
+pub fn build(table: &toml::Table, gravity: Vec2) -> FemFluid {
+    FemFluid::from_params(table, gravity, &case_path("")).expect("valid fluid")
+}
+
+#[allow(dead_code)] // not every test binary edits the mesh
+pub fn mesh_table(fluid: &mut toml::Table) -> &mut toml::Table {
+    fluid
+        .get_mut("mesh")
+        .and_then(toml::Value::as_table_mut)
+        .expect("[fluid.mesh]")
+}

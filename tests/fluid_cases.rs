@@ -1,0 +1,104 @@
+//! The FEM fluid through the CLI: a shipped case runs and writes its outputs, and bad
+//! fluid input is refused with exit code 2 and the key that is wrong.
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn sablier(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sablier"))
+        .args(args)
+        .output()
+        .expect("sablier starts")
+}
+
+/// `sablier check` on `case` with overrides; asserts exit code 2 and a message naming
+/// `key`; returns the message.
+fn refused(case: &Path, sets: &[&str], key: &str) -> String {
+    let mut args = vec!["check", case.to_str().unwrap()];
+    for s in sets {
+        args.extend(["--set", s]);
+    }
+    let output = sablier(&args);
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    assert_eq!(output.status.code(), Some(2), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(stderr.trim().lines().count(), 1, "one message: {stderr}");
+    assert!(
+        stderr.contains(&format!("`{key}`")),
+        "names {key}: {stderr}"
+    );
+    stderr
+}
+
+#[test]
+fn poiseuille_case_runs_and_writes_fluid_frames() {
+    let (summary, series, out) = common::run(&common::case("poiseuille.toml"), &[], "poiseuille");
+    assert_eq!(summary.plugins.fluid, "fem");
+    // Probe 0 sits on the centre line: u_max = 1 m/s, within the P1 error of this mesh.
+    let centre = *series.numbers("fluid.probe.0.ux").last().unwrap();
+    assert!((centre - 1.0).abs() < 0.01, "centre-line speed {centre}");
+    // The imposed inflow ∫ 4 y (1 − y) dy = 2/3 m²/s, integrated by the P1 (trapezoid)
+    // rule on 16 edges: 2/3 − (h²/12)(u'(0) − u'(1)) = 2/3 − 8/(12·256); what enters leaves.
+    let inflow = *series.numbers("fluid.left.flux").last().unwrap();
+    let outflow = *series.numbers("fluid.right.flux").last().unwrap();
+    let expected = 2.0 / 3.0 - 8.0 / (12.0 * 256.0);
+    assert!(
+        (inflow + expected).abs() < 1e-12 && (inflow + outflow).abs() < 1e-12,
+        "{inflow} {outflow}"
+    );
+    let pvd = std::fs::read_to_string(out.join("fluid.pvd")).expect("fluid.pvd");
+    assert_eq!(
+        pvd.matches("<DataSet").count(),
+        4,
+        "a frame per output time: {pvd}"
+    );
+    let frame = std::fs::read_to_string(out.join("fluid_00003.vtu")).expect("last frame");
+    for field in ["velocity", "pressure", "porosity"] {
+        assert!(
+            frame.contains(&format!("Name=\"{field}\"")),
+            "{field} in the frame"
+        );
+    }
+}
+
+#[test]
+fn bad_fluid_input_is_refused() {
+    let cavity = common::case("cavity.toml");
+    refused(&cavity, &["fluid.viscosity=0"], "fluid.viscosity");
+    refused(&cavity, &["fluid.density=-1"], "fluid.density");
+    let message = refused(
+        &cavity,
+        &["fluid.boundaries.inlet.kind=wall"],
+        "fluid.boundaries.inlet",
+    );
+    assert!(message.contains("names no boundary"), "{message}");
+    refused(
+        &cavity,
+        &["fluid.boundaries.top.kind=moving"],
+        "fluid.boundaries.top.kind",
+    );
+    refused(&cavity, &["fluid.viscosty=1"], "fluid.viscosty");
+    refused(&cavity, &["fluid.probes[0]=[2.0, 0.5]"], "fluid.probes[0]");
+    refused(
+        &cavity,
+        &["fluid.boundaries.top.expression=[\"x +\", \"0\"]"],
+        "fluid.boundaries.top",
+    );
+    refused(
+        &cavity,
+        &["fluid.porosity.default=1.5"],
+        "fluid.porosity.default",
+    );
+    // A mesh boundary without a condition.
+    let dir = common::scratch("fluid_untagged");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(&cavity)
+        .unwrap()
+        .replace("right = { kind = \"wall\" }\n", "");
+    let case = dir.join("cavity_no_right.toml");
+    std::fs::write(&case, text).unwrap();
+    let message = refused(&case, &[], "fluid.boundaries.right");
+    assert!(message.contains("has no condition"), "{message}");
+}
