@@ -4,10 +4,18 @@
 //! has positive area and the same orientation (counter-clockwise after construction),
 //! every edge is shared by at most two triangles, and every boundary edge carries a tag.
 
+pub mod channel;
 mod check;
+pub mod disk;
+pub mod gmsh;
 pub mod rectangle;
+mod refine;
+pub mod spec;
 
+pub use channel::Channel;
 pub use check::MeshError;
+pub use disk::Disk;
+pub use rectangle::Rectangle;
 use sablier_framework::Vec2;
 
 /// A boundary edge: two nodes and the index of its tag in [`Mesh::tags`].
@@ -15,6 +23,31 @@ use sablier_framework::Vec2;
 pub struct BoundaryEdge {
     pub nodes: [usize; 2],
     pub tag: usize,
+}
+
+/// Why a built-in generator ([`Channel`], [`Disk`], [`Rectangle`]) gave no mesh.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GenerateError {
+    /// A parameter out of range; `parameter` is the field's name.
+    #[error("{parameter}: {message}")]
+    Parameter {
+        parameter: &'static str,
+        message: String,
+    },
+    #[error(
+        "Delaunay refinement stopped at its vertex limit ({vertices} vertices) before every triangle met the angle and size limits"
+    )]
+    Incomplete { vertices: usize },
+    #[error("triangulation failed: {0}")]
+    Triangulation(String),
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+}
+
+impl GenerateError {
+    pub(crate) fn parameter(parameter: &'static str, message: String) -> Self {
+        GenerateError::Parameter { parameter, message }
+    }
 }
 
 /// A checked triangle mesh. Fields are read-only after [`Mesh::new`].
