@@ -67,6 +67,7 @@ pub enum GmshError {
         x: f64,
         y: f64,
     },
+    /// Node and triangle numbers in `source` are gmsh's node and element tags.
     #[error("{}: {source}", path.display())]
     Mesh { path: PathBuf, source: MeshError },
 }
@@ -222,6 +223,8 @@ impl Import<'_> {
             index.insert(tag, nodes.len());
             nodes.push(Vec2::new(x, y));
         }
+        let node_tags: Vec<u64> = used.iter().copied().collect();
+        let element_tags: Vec<u64> = triangles.iter().map(|e| e.element_tag).collect();
         let triangles: Vec<[usize; 3]> = triangles
             .iter()
             .map(|e| [0, 1, 2].map(|k| index[&e.nodes[k]]))
@@ -242,7 +245,7 @@ impl Import<'_> {
                 }
                 source => GmshError::Mesh {
                     path: self.path.to_owned(),
-                    source,
+                    source: gmsh_numbering(source, &node_tags, &element_tags),
                 },
             }
         })
@@ -346,6 +349,43 @@ impl Import<'_> {
             origin.push(element.element_tag);
         }
         Ok((boundary, tags, origin))
+    }
+}
+
+/// `error` with gmsh's node and element tags in place of the mesh's indices.
+fn gmsh_numbering(error: MeshError, node_tags: &[u64], element_tags: &[u64]) -> MeshError {
+    let node = |i: usize| node_tags.get(i).map_or(i, |&t| t as usize);
+    let element = |i: usize| element_tags.get(i).map_or(i, |&t| t as usize);
+    match error {
+        MeshError::Degenerate {
+            triangle,
+            x,
+            y,
+            area,
+        } => MeshError::Degenerate {
+            triangle: element(triangle),
+            x,
+            y,
+            area,
+        },
+        MeshError::Inverted { triangle, x, y } => MeshError::Inverted {
+            triangle: element(triangle),
+            x,
+            y,
+        },
+        MeshError::NonManifold { a, b, x, y } => MeshError::NonManifold {
+            a: node(a),
+            b: node(b),
+            x,
+            y,
+        },
+        MeshError::Untagged { a, b, x, y } => MeshError::Untagged {
+            a: node(a),
+            b: node(b),
+            x,
+            y,
+        },
+        other => other,
     }
 }
 

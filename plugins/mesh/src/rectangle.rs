@@ -2,7 +2,8 @@
 
 use sablier_framework::Vec2;
 
-use crate::{BoundaryEdge, Mesh, MeshError};
+use crate::channel::MAX_TRIANGLES;
+use crate::{BoundaryEdge, GenerateError, Mesh, MeshError};
 
 /// Tags of the rectangle's sides, in this order: y = min, x = max, y = max, x = min.
 pub const RECTANGLE_TAGS: [&str; 4] = ["bottom", "right", "top", "left"];
@@ -27,6 +28,44 @@ impl Rectangle {
             cells,
             grading: [0.0, 0.0],
         }
+    }
+
+    /// Checks the parameters; the error names the first field out of range.
+    pub fn check(&self) -> Result<(), GenerateError> {
+        let bad = GenerateError::parameter;
+        if !self
+            .min
+            .iter()
+            .chain(self.max.iter())
+            .all(|c| c.is_finite())
+        {
+            return Err(bad("min", "corners must be finite".into()));
+        }
+        if self.min.x >= self.max.x || self.min.y >= self.max.y {
+            let message = format!(
+                "must exceed min in x and y, got min {:?}, max {:?}",
+                self.min.as_slice(),
+                self.max.as_slice()
+            );
+            return Err(bad("max", message));
+        }
+        let [nx, ny] = self.cells;
+        if nx == 0 || ny == 0 {
+            return Err(bad(
+                "cells",
+                format!("must be at least 1 each, got {:?}", self.cells),
+            ));
+        }
+        let triangles = 2.0 * nx as f64 * ny as f64;
+        if triangles > MAX_TRIANGLES {
+            let message = format!("give {triangles:.1e} triangles, more than {MAX_TRIANGLES:.0e}");
+            return Err(bad("cells", message));
+        }
+        if !self.grading.iter().all(|b| b.is_finite() && *b >= 0.0) {
+            let message = format!("must be finite and non-negative, got {:?}", self.grading);
+            return Err(bad("grading", message));
+        }
+        Ok(())
     }
 
     /// The mesh. Cell diagonals alternate in a chequerboard so that the mesh has the

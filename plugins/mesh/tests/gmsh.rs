@@ -156,9 +156,13 @@ fn an_untagged_side_is_named_with_its_coordinates() {
     let error = gmsh::read(&path).unwrap_err();
     match &error {
         GmshError::Mesh {
-            source: MeshError::Untagged { x, y, .. },
+            source: MeshError::Untagged { a, b, x, y },
             ..
-        } => assert_eq!([*x, *y], [1.0, 0.5]),
+        } => {
+            // gmsh's node tags, not the mesh's indices.
+            assert_eq!([*a, *b], [2, 3]);
+            assert_eq!([*x, *y], [1.0, 0.5]);
+        }
         other => panic!("expected an untagged edge, got {other:?}"),
     }
     let message = error.to_string();
