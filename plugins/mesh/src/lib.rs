@@ -3,6 +3,12 @@
 //! A [`Mesh`] is only ever built through [`Mesh::new`], which checks it: every triangle
 //! has positive area and the same orientation (counter-clockwise after construction),
 //! every edge is shared by at most two triangles, and every boundary edge carries a tag.
+//!
+//! Meshes come from the built-in generators — [`Rectangle`] (structured, optionally
+//! graded), [`Channel`] (a channel with a circular obstacle, graded toward it) and
+//! [`Disk`], the last two by spade's constrained Delaunay refinement — or from gmsh MSH
+//! 4.1 files ([`gmsh::read`]). [`spec::mesh_from_table`] builds one from the case file's
+//! `[fluid.mesh]` table.
 
 pub mod channel;
 mod check;

@@ -167,3 +167,32 @@ pub(crate) fn circle_points(centre: Vec2, radius: f64, n: usize, phase: f64) -> 
 pub(crate) fn closed_polygon(first: usize, n: usize) -> impl Iterator<Item = [usize; 2]> {
     (0..n).map(move |j| [first + j, first + (j + 1) % n])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The generators' meshes seldom split a circle's chord, so the projection is tested
+    /// on a hexagon whose chord 0–1 refinement split at its midpoint (node 6).
+    #[test]
+    fn split_chords_are_projected_onto_the_circle_and_seeds_stay() {
+        let (centre, radius) = (Vec2::new(1.0, 2.0), 0.5);
+        let mut nodes = circle_points(centre, radius, 6, 0.0);
+        let seeds = nodes.clone();
+        nodes.push(0.5 * (nodes[0] + nodes[1]));
+        let mut boundary: Vec<[usize; 2]> = closed_polygon(0, 6).skip(1).collect();
+        boundary.extend([[0, 6], [6, 1]]);
+        let mut refined = Refined {
+            nodes,
+            triangles: Vec::new(),
+            boundary,
+            origin: (0..7).collect(),
+        };
+        project_onto_circle(&mut refined, |_| true, 6, centre, radius);
+        let moved = refined.nodes[6] - centre;
+        assert!((moved.norm() - radius).abs() < 1e-15);
+        // Radially: along the bisector of the chord, at angle π/6.
+        assert!((moved.y.atan2(moved.x) - std::f64::consts::PI / 6.0).abs() < 1e-15);
+        assert_eq!(&refined.nodes[..6], &seeds[..]);
+    }
+}
