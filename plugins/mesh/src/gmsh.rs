@@ -3,10 +3,11 @@
 //! Linear triangles (element type 2) form the mesh; linear lines (type 1) of curves in a
 //! physical group of dimension 1 give the boundary tags, named by `$PhysicalNames` (which
 //! mshio skips, so it is read here) or by the group's number when unnamed. Only the nodes
-//! that triangles use are kept, in increasing gmsh tag order. Points (type 15) are
-//! ignored; every other element type is refused by name.
+//! that triangles use are kept, in increasing gmsh tag order. Boundary edges are directed
+//! with the mesh on their left, whatever the file's line orientation. Points (type 15)
+//! are ignored; every other element type is refused by name.
 
-use std::collections::{BTreeMap, BTreeSet, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use mshio::{ElementType, MshFile};
@@ -229,7 +230,8 @@ impl Import<'_> {
             .iter()
             .map(|e| [0, 1, 2].map(|k| index[&e.nodes[k]]))
             .collect();
-        let (boundary, tags, origin) = self.boundary(&lines, &index, &nodes)?;
+        let (mut boundary, tags, origin) = self.boundary(&lines, &index, &nodes)?;
+        domain_on_the_left(&mut boundary, &triangles, &nodes);
         Mesh::new(nodes.clone(), triangles, boundary.clone(), tags.clone()).map_err(|source| {
             match source {
                 MeshError::NotOnBoundary { a, b } => {
@@ -349,6 +351,26 @@ impl Import<'_> {
             origin.push(element.element_tag);
         }
         Ok((boundary, tags, origin))
+    }
+}
+
+/// Directs each boundary edge with its triangle on its left (as the generators do), so
+/// that (dy, −dx) / length is the outward normal whichever way the file runs its lines.
+fn domain_on_the_left(boundary: &mut [BoundaryEdge], triangles: &[[usize; 3]], nodes: &[Vec2]) {
+    let mut counter_clockwise = HashSet::with_capacity(3 * triangles.len());
+    for &[a, b, c] in triangles {
+        let tri = if crate::triangle_area(nodes, [a, b, c]) >= 0.0 {
+            [a, b, c]
+        } else {
+            [a, c, b]
+        };
+        counter_clockwise.extend((0..3).map(|k| (tri[k], tri[(k + 1) % 3])));
+    }
+    for edge in boundary {
+        let [a, b] = edge.nodes;
+        if !counter_clockwise.contains(&(a, b)) && counter_clockwise.contains(&(b, a)) {
+            edge.nodes = [b, a];
+        }
     }
 }
 

@@ -12,6 +12,7 @@ fn check_channel(channel: &Channel) -> Mesh {
     let mesh = channel.mesh().unwrap();
     let n = mesh.triangles().len();
     assert!((0..n).all(|t| mesh.area(t) > 0.0));
+    assert!(domain_is_on_the_left(&mesh));
     let worst = (0..n).map(|t| min_angle(&mesh, t)).fold(180.0, f64::min);
     assert!(worst >= 28.0, "smallest angle {worst}°");
 

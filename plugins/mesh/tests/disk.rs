@@ -20,6 +20,7 @@ fn disk_is_exact_uniform_and_well_shaped() {
         let mesh = disk.mesh().unwrap();
         let n = mesh.triangles().len();
         assert!((0..n).all(|t| mesh.area(t) > 0.0));
+        assert!(domain_is_on_the_left(&mesh));
         let worst = (0..n).map(|t| min_angle(&mesh, t)).fold(180.0, f64::min);
         assert!(worst >= 28.0, "smallest angle {worst}°");
         let polygon = inscribed_polygon_area(&mesh, "wall", disk.centre, disk.radius);

@@ -3,6 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+mod common;
+
 use sablier_mesh::gmsh::{self, GmshError};
 use sablier_mesh::{Mesh, MeshError};
 
@@ -34,6 +36,7 @@ fn tagged(mesh: &Mesh, tag: &str) -> Vec<[[f64; 2]; 2]> {
 }
 
 fn check_square(mesh: &Mesh) {
+    assert!(common::domain_is_on_the_left(mesh));
     assert_eq!(mesh.nodes().len(), 5);
     assert_eq!(mesh.triangles().len(), 4);
     let area: f64 = (0..4).map(|t| mesh.area(t)).sum();
@@ -52,6 +55,10 @@ fn check_square(mesh: &Mesh) {
 #[test]
 fn ascii_square_imports_with_its_physical_groups() {
     let mesh = gmsh::read(&data("square.msh")).unwrap();
+    check_square(&mesh);
+    // Lines run either way in files; the import directs them with the mesh on the left.
+    let reversed = square_text().replace("1 3 1 1\n3 3 4", "1 3 1 1\n3 4 3");
+    let mesh = gmsh::from_bytes(reversed.as_bytes(), Path::new("reversed.msh")).unwrap();
     check_square(&mesh);
     // Nodes keep gmsh's order (tags 1..5).
     assert_eq!(mesh.nodes()[4], sablier_framework::Vec2::new(0.5, 0.5));

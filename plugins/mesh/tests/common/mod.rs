@@ -67,3 +67,16 @@ pub fn spread(mut values: Vec<f64>) -> (f64, f64, f64) {
     let mean = values.iter().sum::<f64>() / values.len() as f64;
     (mean, at(0.05), at(0.95))
 }
+
+/// Every boundary edge runs with its triangle on its left (counter-clockwise around the
+/// domain, clockwise around holes).
+pub fn domain_is_on_the_left(mesh: &Mesh) -> bool {
+    let directed: std::collections::HashSet<(usize, usize)> = mesh
+        .triangles()
+        .iter()
+        .flat_map(|t| (0..3).map(move |k| (t[k], t[(k + 1) % 3])))
+        .collect();
+    mesh.boundary()
+        .iter()
+        .all(|e| directed.contains(&(e.nodes[0], e.nodes[1])))
+}
