@@ -23,6 +23,7 @@ pub use check::MeshError;
 pub use disk::Disk;
 pub use rectangle::Rectangle;
 use sablier_framework::Vec2;
+pub use spec::mesh_from_table;
 
 /// A boundary edge: two nodes and the index of its tag in [`Mesh::tags`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
