@@ -22,6 +22,9 @@ pub const CHANNEL_TAGS: [&str; 5] = ["inlet", "outlet", "bottom", "top", "obstac
 /// (a size in mm given in m) would exhaust memory instead of stopping with a message.
 pub const MAX_TRIANGLES: f64 = 2e7;
 
+/// Largest [`Channel::growth`] whose grading the refinement holds.
+pub const MAX_GROWTH: f64 = 1.5;
+
 /// A channel `min`–`max` with a circular obstacle. The defaults are the geometry of the
 /// Schäfer & Turek (1996) "flow around a cylinder" benchmark (DFG 2D-1/2/3).
 #[derive(Clone, Debug, PartialEq)]
@@ -40,7 +43,9 @@ pub struct Channel {
     /// (64 edges on the circle).
     pub obstacle_size: f64,
     /// Ratio of the edge lengths of successive rows of elements around the obstacle, from
-    /// `obstacle_size` up to `size`; in [1, 2]. Default 1.2.
+    /// `obstacle_size` up to `size`; in [1, 1.5] (1: `obstacle_size` everywhere). Default
+    /// 1.2. Measured: mean edge lengths within 12 % of h(d) up to 1.5; refinement does not
+    /// hold steeper growth (at 2, edges came out 20–25 % shorter than h(d)).
     pub growth: f64,
 }
 
@@ -111,11 +116,9 @@ impl Channel {
                 ),
             ));
         }
-        if !(1.0..=2.0).contains(&self.growth) {
-            return Err(bad(
-                "growth",
-                format!("must be in [1, 2], got {}", self.growth),
-            ));
+        if !(1.0..=MAX_GROWTH).contains(&self.growth) {
+            let message = format!("must be in [1, {MAX_GROWTH}], got {}", self.growth);
+            return Err(bad("growth", message));
         }
         let (lo, hi) = (self.centre - self.min, self.max - self.centre);
         let gap = lo.x.min(lo.y).min(hi.x).min(hi.y) - self.radius;

@@ -80,8 +80,27 @@ fn mean_edge(mesh: &Mesh, channel: &Channel, lo: f64, hi: f64) -> f64 {
     spread(edge_lengths(mesh, |p| (lo..hi).contains(&d(p)))).0
 }
 
+/// Mean over the triangles whose centroid is `lo..hi` from the obstacle of their mean
+/// edge over h(d) at their centroid.
+fn mean_ratio(mesh: &Mesh, channel: &Channel, lo: f64, hi: f64) -> f64 {
+    let ratios: Vec<f64> = mesh
+        .triangles()
+        .iter()
+        .filter_map(|tri| {
+            let p = tri.map(|n| mesh.nodes()[n]);
+            let d = ((p[0] + p[1] + p[2]) / 3.0 - channel.centre).norm() - channel.radius;
+            let edges: f64 = (0..3).map(|k| (p[(k + 1) % 3] - p[k]).norm()).sum();
+            (lo..hi)
+                .contains(&d)
+                .then(|| edges / 3.0 / channel.edge_length(d))
+        })
+        .collect();
+    spread(ratios).0
+}
+
 /// Edge lengths follow h(d) = min(size, obstacle_size + α d) from the obstacle to the far
-/// field: means within 20 % in bands of distance.
+/// field: on average within 20 % of h(d) in every band of distance, and the mean edge
+/// within 20 % of obstacle_size at the obstacle and 15 % of size far away.
 fn check_grading(mesh: &Mesh, channel: &Channel) {
     let near = mean_edge(mesh, channel, 0.0, channel.obstacle_size);
     assert!(
@@ -91,13 +110,12 @@ fn check_grading(mesh: &Mesh, channel: &Channel) {
     );
     let slope = (channel.growth - 1.0) * 2.0 / 3f64.sqrt();
     let reach = (channel.size - channel.obstacle_size) / slope;
-    for k in 1..4 {
-        let (lo, hi) = (reach * k as f64 / 5.0, reach * (k as f64 + 0.5) / 5.0);
-        let wanted = channel.edge_length(0.5 * (lo + hi));
-        let mean = mean_edge(mesh, channel, lo, hi);
+    for k in 0..4 {
+        let (lo, hi) = (reach * k as f64 / 4.0, reach * (k + 1) as f64 / 4.0);
+        let ratio = mean_ratio(mesh, channel, lo, hi);
         assert!(
-            (mean / wanted - 1.0).abs() < 0.2,
-            "at d in [{lo}, {hi}]: mean edge {mean:e}, h(d) {wanted:e}"
+            (ratio - 1.0).abs() < 0.2,
+            "at d in [{lo:e}, {hi:e}]: mean edge / h(d) = {ratio}"
         );
     }
     let far = mean_edge(mesh, channel, reach + 2.0 * channel.size, f64::INFINITY);
@@ -128,6 +146,33 @@ fn centred_fine_channel_with_slow_growth() {
     };
     let mesh = check_channel(&channel);
     check_grading(&mesh, &channel);
+}
+
+#[test]
+fn steepest_growth_is_held() {
+    let channel = Channel {
+        growth: sablier_mesh::channel::MAX_GROWTH,
+        ..Channel::default()
+    };
+    let mesh = check_channel(&channel);
+    check_grading(&mesh, &channel);
+}
+
+/// A gap of one obstacle_size to the wall: the gap's triangles are smaller than h(d)
+/// there (so no grading bands), but the mesh keeps its angles and exact geometry.
+#[test]
+fn obstacle_one_element_from_a_wall() {
+    let channel = Channel {
+        centre: Vec2::new(0.2, 0.05 + 0.0051),
+        growth: sablier_mesh::channel::MAX_GROWTH,
+        ..Channel::default()
+    };
+    let mesh = check_channel(&channel);
+    let near = mean_edge(&mesh, &channel, 0.0, channel.obstacle_size);
+    assert!(
+        (near / channel.obstacle_size - 1.0).abs() < 0.2,
+        "mean edge at the obstacle {near:e}"
+    );
 }
 
 #[test]
@@ -209,6 +254,13 @@ fn bad_parameters_name_the_field() {
             "growth",
             Channel {
                 growth: 0.9,
+                ..base.clone()
+            },
+        ),
+        (
+            "growth",
+            Channel {
+                growth: 1.6,
                 ..base.clone()
             },
         ),

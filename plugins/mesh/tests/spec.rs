@@ -115,7 +115,7 @@ const BAD: &[(&str, &str, &str)] = &[
         "obstacle_size",
         "at most size",
     ),
-    ("kind = \"channel\"\ngrowth = 5", "growth", "[1, 2]"),
+    ("kind = \"channel\"\ngrowth = 5", "growth", "[1, 1.5]"),
     (
         "kind = \"channel\"\ncentre = [3.0, 0.2]",
         "centre",
