@@ -235,7 +235,9 @@ impl Channel {
             Vec2::new(self.min.x, self.max.y),
         ];
         let h = |p: Vec2| self.edge_length((p - self.centre).norm() - self.radius);
-        let sample = 0.25 * self.obstacle_size;
+        // A quarter of the finest spacing, in at most a million steps per wall.
+        let longest = (self.max - self.min).amax();
+        let sample = (0.25 * self.obstacle_size).max(longest * 1e-6);
         (0..4)
             .flat_map(|k| seed_segment(corners[k], corners[(k + 1) % 4], h, sample))
             .collect()

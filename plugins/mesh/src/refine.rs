@@ -67,7 +67,18 @@ pub(crate) fn refine(
         .with_max_allowed_area(max_area)
         .with_max_additional_vertices(vertex_budget)
         .exclude_outer_faces(true);
-    let result = cdt.refine(parameters);
+    // spade panics where it loses precision (a circumcentre it cannot insert) or on
+    // crossing constraints; the generators' checks rule both out, and this keeps a case
+    // that slips through from aborting the run.
+    let refined = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| cdt.refine(parameters)));
+    let result = refined.map_err(|panic| {
+        let reason = panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_default();
+        GenerateError::Triangulation(format!("refinement failed: {reason}"))
+    })?;
     if !result.refinement_complete {
         return Err(GenerateError::Incomplete {
             vertices: cdt.num_vertices(),
