@@ -3,18 +3,58 @@
 //! A [`Mesh`] is only ever built through [`Mesh::new`], which checks it: every triangle
 //! has positive area and the same orientation (counter-clockwise after construction),
 //! every edge is shared by at most two triangles, and every boundary edge carries a tag.
+//!
+//! Meshes come from the built-in generators — [`Rectangle`] (structured, optionally
+//! graded), [`Channel`] (a channel with a circular obstacle, graded toward it) and
+//! [`Disk`], the last two by spade's constrained Delaunay refinement — or from gmsh MSH
+//! 4.1 files ([`gmsh::read`]). [`spec::mesh_from_table`] builds one from the case file's
+//! `[fluid.mesh]` table.
 
+pub mod channel;
 mod check;
+pub mod disk;
+pub mod gmsh;
 pub mod rectangle;
+mod refine;
+pub mod spec;
 
+pub use channel::Channel;
 pub use check::MeshError;
+pub use disk::Disk;
+pub use rectangle::Rectangle;
 use sablier_framework::Vec2;
+pub use spec::mesh_from_table;
 
 /// A boundary edge: two nodes and the index of its tag in [`Mesh::tags`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct BoundaryEdge {
     pub nodes: [usize; 2],
     pub tag: usize,
+}
+
+/// Why a built-in generator ([`Channel`], [`Disk`], [`Rectangle`]) gave no mesh.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GenerateError {
+    /// A parameter out of range; `parameter` is the field's name.
+    #[error("{parameter}: {message}")]
+    Parameter {
+        parameter: &'static str,
+        message: String,
+    },
+    #[error(
+        "Delaunay refinement stopped at its vertex limit ({vertices} vertices) before every triangle met the angle and size limits"
+    )]
+    Incomplete { vertices: usize },
+    #[error("triangulation failed: {0}")]
+    Triangulation(String),
+    #[error(transparent)]
+    Mesh(#[from] MeshError),
+}
+
+impl GenerateError {
+    pub(crate) fn parameter(parameter: &'static str, message: String) -> Self {
+        GenerateError::Parameter { parameter, message }
+    }
 }
 
 /// A checked triangle mesh. Fields are read-only after [`Mesh::new`].
