@@ -102,3 +102,46 @@ fn bad_fluid_input_is_refused() {
     let message = refused(&case, &[], "fluid.boundaries.right");
     assert!(message.contains("has no condition"), "{message}");
 }
+
+/// The cavity case with its mesh read from a gmsh file (`file` relative to the case).
+fn gmsh_case(label: &str, file: &str, boundaries: &str) -> std::path::PathBuf {
+    let dir = common::scratch(label);
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::case("cavity.toml")).unwrap();
+    let (head, _) = text.split_once("[fluid.mesh]").unwrap();
+    let case = dir.join(format!("{label}.toml"));
+    std::fs::write(
+        &case,
+        format!("{head}[fluid.mesh]\nkind = \"gmsh\"\nfile = \"{file}\"\n\n[fluid.boundaries]\n{boundaries}"),
+    )
+    .unwrap();
+    case
+}
+
+#[test]
+fn gmsh_meshes_run_and_bad_ones_are_refused() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("plugins/mesh/tests/data");
+    let fixture = |name: &str| data.join(name).to_str().unwrap().to_owned();
+    // The fixture names groups 1 and 2; group 3 is unnamed and goes by its number.
+    let conditions = "wall = { kind = \"wall\" }\ninlet = { kind = \"velocity\", value = [1.0, 0.0] }\n3 = { kind = \"slip\" }\n";
+    let good = gmsh_case("gmsh_square", &fixture("square.msh"), conditions);
+    let output = sablier(&["check", good.to_str().unwrap()]);
+    assert_eq!(
+        output.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let missing = gmsh_case("gmsh_missing", "no_such_mesh.msh", conditions);
+    let message = refused(&missing, &[], "fluid.mesh.file");
+    assert!(message.contains("no_such_mesh.msh"), "{message}");
+    let old = gmsh_case("gmsh_v22", &fixture("square_v22.msh"), conditions);
+    let message = refused(&old, &[], "fluid.mesh.file");
+    assert!(message.contains("4.1"), "{message}");
+    let untagged = gmsh_case(
+        "gmsh_untagged",
+        &fixture("square_untagged_side.msh"),
+        conditions,
+    );
+    refused(&untagged, &[], "fluid.mesh.file");
+}

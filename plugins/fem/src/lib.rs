@@ -11,11 +11,9 @@ pub mod pattern;
 pub mod solver;
 
 pub use solver::{FemSolver, FluidConstants, NewtonSettings, StepReport};
-mod mesh_shim;
 pub mod observe;
 pub mod plugin;
 
-use mesh_shim::mesh_from_table;
 use sablier_framework::Registry;
 
 pub fn register(registry: &mut Registry) {

@@ -63,7 +63,7 @@ impl FemFluid {
                 "must be at least 1",
             ));
         }
-        let mesh = crate::mesh_from_table(&params.mesh, "fluid.mesh", case_dir)?;
+        let mesh = sablier_mesh::mesh_from_table(&params.mesh, "fluid.mesh", case_dir)?;
         let conditions = resolve(&mesh, &params.boundaries, SECTION)?;
         let porosity = porosity_field(&params.porosity, mesh.nodes())?;
         let n = mesh.nodes().len();
