@@ -11,6 +11,7 @@ use sablier_framework::{InputError, Registry, Simulation};
 pub fn builtin_registry() -> Registry {
     let mut registry = Registry::default();
     sablier_nscd::register(&mut registry);
+    sablier_rapier::register(&mut registry);
     sablier_scenarios::register(&mut registry);
     registry
 }
