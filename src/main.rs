@@ -1,5 +1,6 @@
 //! `sablier`: run, check and list the plugins of immersed granular flow cases.
 
+mod compare;
 mod progress;
 
 use std::path::PathBuf;
@@ -43,6 +44,20 @@ enum Command {
     /// Check a case without running it.
     Check {
         case: PathBuf,
+        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
+        overrides: Vec<String>,
+    },
+    /// Run a case once per contact model and print the models side by side (also
+    /// written as DIR/compare.csv).
+    Compare {
+        case: PathBuf,
+        /// Contact models, comma-separated, e.g. --contact nscd,rapier.
+        #[arg(long, value_delimiter = ',', required = true)]
+        contact: Vec<String>,
+        /// Output folder: one sub-folder per model. Default: out/<case file name>-compare.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override a case value for every model (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         overrides: Vec<String>,
     },
@@ -115,6 +130,32 @@ fn main() -> ExitCode {
                 ExitCode::from(EXIT_INPUT)
             }
         },
+        Command::Compare {
+            case,
+            contact,
+            out,
+            overrides,
+        } => {
+            let out = out.unwrap_or_else(|| compare::default_out(&case));
+            let rows = match compare::compare(&case, &contact, &overrides, &out) {
+                Ok(rows) => rows,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(EXIT_INPUT);
+                }
+            };
+            print!("{}", compare::table(&rows));
+            let csv = out.join("compare.csv");
+            if let Err(e) = compare::write_csv(&rows, &csv) {
+                eprintln!("error: cannot write {}: {e}", csv.display());
+                return ExitCode::from(EXIT_RUN);
+            }
+            println!("table written to {}", csv.display());
+            match rows.iter().all(|r| r.status == "completed") {
+                true => ExitCode::SUCCESS,
+                false => ExitCode::from(EXIT_RUN),
+            }
+        }
         Command::Plugins => {
             let registry = builtin_registry();
             let families: [(&str, Vec<(&str, &str)>); 4] = [

@@ -54,6 +54,8 @@ fn default_length() -> f64 {
 
 pub struct InclinedPlane {
     params: InclinedPlaneParams,
+    /// |g| of the case, set at build.
+    gravity: f64,
 }
 
 pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
@@ -73,13 +75,60 @@ pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
     if params.length.is_nan() || params.length <= 0.0 {
         return Err(InputError::at("scenario.length", "must be positive"));
     }
-    Ok(Box::new(InclinedPlane { params }))
+    Ok(Box::new(InclinedPlane {
+        params,
+        gravity: 0.0,
+    }))
+}
+
+impl InclinedPlane {
+    /// Analytic (v, ω r) along the slope at time `t` for I = a m r² (ORACLES.md §1), from
+    /// the initial `velocity` and `omega`: the slip s = v − ω r changes at
+    /// g [sin θ − sign(s) μ cos θ (1 + 1/a)] while the grain slides, and once s = 0 the
+    /// grain rolls at g sin θ / (1 + a) if tan θ ≤ μ (1 + 1/a), else slides forward.
+    pub fn oracle(&self, a: f64, t: f64) -> (f64, f64) {
+        let p = &self.params;
+        let theta = p.angle_degrees.to_radians();
+        let (along, normal) = (self.gravity * theta.sin(), self.gravity * theta.cos());
+        let friction = p.mu * normal;
+        let (v0, w0) = (p.velocity, -p.omega * p.radius);
+        let slide = |v: f64, w: f64, sign: f64, t: f64| {
+            (
+                v + (along - sign * friction) * t,
+                w + sign * friction / a * t,
+            )
+        };
+        let slip = v0 - w0;
+        let rolls = theta.tan() <= p.mu * (1.0 + 1.0 / a);
+        if slip == 0.0 {
+            return match rolls {
+                true => (v0 + along / (1.0 + a) * t, w0 + along / (1.0 + a) * t),
+                false => slide(v0, w0, 1.0, t),
+            };
+        }
+        let sign = slip.signum();
+        let slip_rate = along - sign * friction * (1.0 + 1.0 / a);
+        // Time at which the slip reaches zero, if it decays.
+        let stops = -slip / slip_rate;
+        if !(stops > 0.0 && stops < t) {
+            return slide(v0, w0, sign, t);
+        }
+        let (v, w) = slide(v0, w0, sign, stops);
+        match rolls {
+            true => {
+                let v = v + along / (1.0 + a) * (t - stops);
+                (v, v)
+            }
+            false => slide(v, w, 1.0, t - stops),
+        }
+    }
 }
 
 impl Scenario for InclinedPlane {
     fn build(&mut self, case_gravity: Vec2, scene: &mut SceneBuilder) -> Result<(), InputError> {
         let p = &self.params;
         let theta = p.angle_degrees.to_radians();
+        self.gravity = case_gravity.norm();
         scene.gravity = Some(case_gravity.norm() * Vec2::new(theta.sin(), -theta.cos()));
         scene.walls.push(WallSpec {
             name: "plane".into(),
@@ -113,18 +162,34 @@ impl Scenario for InclinedPlane {
     }
 
     fn observable_names(&self) -> Vec<String> {
-        ["x", "v_slope", "omega_r", "slip"]
+        ["x", "v_slope", "omega_r", "slip", "v_theory", "error_v"]
             .map(String::from)
             .to_vec()
     }
 
     /// `omega_r` = −ω r, positive for rolling towards +x, so rolling means omega_r = v_slope.
+    /// `v_theory` is the analytic speed (ORACLES.md §1) and `error_v` the relative error
+    /// (v_slope − v_theory) / |v_theory| (0 where both are 0).
     fn observe(&mut self, state: &State, values: &mut Vec<Observation>) {
         let g = &state.grains;
         let v_slope = g.velocity[0].x;
         let omega_r = -g.omega[0] * g.radius[0];
+        let a = 1.0 / (g.inv_inertia[0] * g.mass[0] * g.radius[0] * g.radius[0]);
+        let v_theory = self.oracle(a, state.time).0;
+        let error_v = match v_slope - v_theory {
+            0.0 => 0.0,
+            difference => difference / v_theory.abs(),
+        };
         values.extend(
-            [g.position[0].x, v_slope, omega_r, v_slope - omega_r].map(Observation::Number),
+            [
+                g.position[0].x,
+                v_slope,
+                omega_r,
+                v_slope - omega_r,
+                v_theory,
+                error_v,
+            ]
+            .map(Observation::Number),
         );
     }
 }

@@ -1,0 +1,214 @@
+//! The rapier baseline on the scenes with an oracle: the inclined plane (ORACLES.md §1),
+//! the rotating drum's wall friction, the weight of a settled pile, and its parameters.
+//! Bounds are rapier's measured errors (README, "rapier baseline") with a margin below
+//! what a wrong friction, wall or solver coupling would give.
+
+mod common;
+
+use std::process::Command;
+
+use common::{Series, case, run};
+
+const G: f64 = 9.81;
+const RAPIER: &str = "contact.solver=\"rapier\"";
+
+fn plane_mass() -> f64 {
+    2500.0 * std::f64::consts::PI * 0.01f64.powi(2)
+}
+
+/// Rows after t = 0 of `name`.
+fn after_start(series: &Series, name: &str) -> Vec<f64> {
+    series.numbers(name).split_off(1)
+}
+
+fn mean(values: &[f64]) -> f64 {
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+fn largest_abs(values: &[f64]) -> f64 {
+    values.iter().map(|v| v.abs()).fold(0.0, f64::max)
+}
+
+/// Rolls at (5/7) g sin θ. Measured over 5 s: |error_v| ≤ 2.9e-3 (rapier carries the
+/// contact point on the turning grain through its substeps, so it lifts off by
+/// r (1 − cos ω dt)), mean friction force +0.7 %. Without friction the grain would run
+/// 40 % ahead.
+#[test]
+fn rapier_rolls_at_five_sevenths_g_sin_theta() {
+    let (summary, series, _) = run(
+        &case("inclined_plane.toml"),
+        &[RAPIER, "case.end_time=5.0"],
+        "rapier_rolling",
+    );
+    assert_eq!(summary.grains_lost, 0);
+    let error = largest_abs(&after_start(&series, "error_v"));
+    assert!(error < 5e-3, "rolling speed off by {error:e}");
+    let (m, theta) = (plane_mass(), 25f64.to_radians());
+    // The normal force averages to m g cos θ (it jumps ±6 % between output intervals as
+    // the grain hops on its contact point); friction carries m g sin θ a / (1 + a).
+    let normal = -mean(&after_start(&series, "wall.plane.fy")) / (m * G * theta.cos());
+    assert!(
+        (normal - 1.0).abs() < 1e-3,
+        "normal force / m g cos θ = {normal}"
+    );
+    let friction = mean(&after_start(&series, "wall.plane.fx")) / (m * G * theta.sin() * 0.4 / 1.4);
+    assert!(
+        (friction - 1.0).abs() < 0.02,
+        "friction / theory = {friction}"
+    );
+}
+
+/// Slides at g (sin θ − μ cos θ) with μ = 0.1 for the grain–plane pair and spins up at
+/// μ g cos θ / (a r). Measured: |error_v| ≤ 1.1e-3, spin-up within 0.5 %, mean friction
+/// force within 0.1 % of μ m g cos θ. With μ = 0.5 (a wrong pair) it would roll, 10 %
+/// slower; without friction it would run 27 % ahead and not spin.
+#[test]
+fn rapier_slides_with_the_pair_friction() {
+    let (_, series, _) = run(
+        &case("inclined_plane_sliding.toml"),
+        &[RAPIER],
+        "rapier_sliding",
+    );
+    let error = largest_abs(&after_start(&series, "error_v"));
+    assert!(error < 2e-3, "sliding speed off by {error:e}");
+    let (theta, mu, a) = (25f64.to_radians(), 0.1, 0.4);
+    for t in [1.0, 5.0] {
+        let spin = mu * G * theta.cos() / a * t;
+        let omega_r = series.at("omega_r", t);
+        assert!(
+            (omega_r / spin - 1.0).abs() < 1e-2,
+            "t = {t}: ω r = {omega_r}, theory {spin}"
+        );
+    }
+    let m = plane_mass();
+    let friction = mean(&after_start(&series, "wall.plane.fx")) / (mu * m * G * theta.cos());
+    assert!((friction - 1.0).abs() < 1e-2, "friction / μ N = {friction}");
+}
+
+/// The seed's drum with 4 mm grains at Fr = 0.01: the turning wall's friction lifts the
+/// bed to a rolling angle (rapier: 23–34° from t = 0.5 s; NSCD: 28.6°, README regime
+/// map). A drum without wall friction leaves it flat (|angle| < 1° measured).
+#[test]
+fn rapier_drum_wall_drags_the_bed() {
+    let angle = |mu_wall: &str, label: &str| {
+        let (summary, series, _) = run(
+            &case("rotating_drum.toml"),
+            &[
+                RAPIER,
+                "scenario.froude=0.01",
+                "scenario.grain_radius=0.004",
+                "scenario.grain_radius_std=0.0002",
+                &format!("scenario.mu_wall={mu_wall}"),
+                "case.end_time=2.0",
+                "case.output_every=0.25",
+            ],
+            label,
+        );
+        assert_eq!(summary.grains_lost, 0, "no grain leaves the drum");
+        series.numbers("angle_of_repose").split_off(2)
+    };
+    let dragged = angle("1.0", "rapier_drum");
+    assert!(
+        dragged.iter().all(|a| (20.0..40.0).contains(a)),
+        "angles with wall friction {dragged:?}"
+    );
+    let flat = angle("0.0", "rapier_drum_frictionless");
+    assert!(
+        flat.iter().all(|a| a.abs() < 3.0),
+        "angles without wall friction {flat:?}"
+    );
+}
+
+/// 300 grains settle in a box: none lost, overlaps below 1 % of the smallest radius
+/// (measured 4.4e-6 m, 0.2 %), the walls carry the weight (measured within 1.5 %) with
+/// no net sideways force, and the pile comes to rest within an rms speed of 1 cm/s
+/// (rapier's soft contacts keep it jittering at about 6 mm/s; NSCD's is below 1e-4 m/s).
+#[test]
+fn rapier_box_pile_settles_on_its_walls() {
+    let (summary, series, _) = run(&case("box_pile.toml"), &[RAPIER], "rapier_box_pile");
+    assert_eq!(summary.grains_lost, 0);
+    let (_, scene) = sablier::load_case(&case("box_pile.toml"), &[]).unwrap();
+    let mass: f64 = scene.state.grains.mass.iter().sum();
+    let min_radius = scene.state.grains.min_radius().unwrap();
+    let overlap = largest_abs(&series.numbers("max_penetration"));
+    assert!(overlap < 1e-2 * min_radius, "overlap {overlap:e} m");
+    let times = series.numbers("t");
+    let energy = series.numbers("kinetic_energy");
+    let bound = 0.5 * mass * 0.01f64.powi(2);
+    for (t, e) in times.iter().zip(&energy) {
+        if *t >= 1.0 {
+            assert!(
+                *e < bound,
+                "t = {t}: kinetic energy {e:e} J above {bound:e} J"
+            );
+        }
+    }
+    let weight = mass * G;
+    let rows = times.iter().position(|t| *t >= 1.0).unwrap();
+    let sum = |axis: &str| -> Vec<f64> {
+        let columns: Vec<Vec<f64>> = ["floor", "left", "right"]
+            .iter()
+            .map(|w| series.numbers(&format!("wall.{w}.{axis}")))
+            .collect();
+        (rows..times.len())
+            .map(|k| columns.iter().map(|c| c[k]).sum())
+            .collect()
+    };
+    for (fy, fx) in sum("fy").iter().zip(sum("fx")) {
+        assert!(
+            (-fy - weight).abs() < 0.03 * weight,
+            "walls carry {} N of {weight} N",
+            -fy
+        );
+        assert!(fx.abs() < 0.01 * weight, "net sideways force {fx} N");
+    }
+}
+
+/// Same case, same bits.
+#[test]
+fn rapier_is_deterministic() {
+    let overrides = [RAPIER, "case.end_time=0.3", "case.vtk=false"];
+    let (_, _, first) = run(&case("box_pile.toml"), &overrides, "rapier_twice_a");
+    let (_, _, second) = run(&case("box_pile.toml"), &overrides, "rapier_twice_b");
+    let read = |dir: &std::path::Path| std::fs::read(dir.join("series.csv")).unwrap();
+    assert_eq!(read(&first), read(&second));
+}
+
+fn check(overrides: &[&str]) -> (Option<i32>, String) {
+    let mut command = Command::new(env!("CARGO_BIN_EXE_sablier"));
+    command.arg("check").arg(case("inclined_plane.toml"));
+    for o in overrides {
+        command.arg("--set").arg(o);
+    }
+    let output = command.output().expect("sablier runs");
+    (
+        output.status.code(),
+        String::from_utf8_lossy(&output.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn rapier_parameters_are_checked() {
+    let (code, stderr) = check(&[RAPIER]);
+    assert_eq!(code, Some(0), "{stderr}");
+    for (set, key) in [
+        ("contact.rapier.substep=4", "contact.rapier.substep"),
+        ("contact.rapier.substeps=0", "contact.rapier.substeps"),
+        (
+            "contact.rapier.natural_frequency=-1",
+            "contact.rapier.natural_frequency",
+        ),
+        ("contact.rapier.length_unit=0", "contact.rapier.length_unit"),
+        (
+            "contact.rapier.normalized_max_corrective_velocity=nan",
+            "contact.rapier.normalized_max_corrective_velocity",
+        ),
+    ] {
+        // Checked whether rapier is the chosen solver or not.
+        for solver in [RAPIER, "contact.solver=\"nscd\""] {
+            let (code, stderr) = check(&[solver, set]);
+            assert_eq!(code, Some(2), "{set}: {stderr}");
+            assert!(stderr.contains(key), "{set}: {stderr}");
+        }
+    }
+}
