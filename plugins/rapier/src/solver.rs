@@ -48,6 +48,9 @@ struct WallBody {
     pending_angle: f64,
 }
 
+/// `user_data` of the walls' bodies; a grain's body holds its index.
+const NOT_A_GRAIN: u128 = u128::MAX;
+
 /// Final minus mean velocity of a grain (linear, angular).
 type Bias = (Vector, Real);
 
@@ -81,7 +84,8 @@ impl World {
                     .can_sleep(false)
                     .ccd_enabled(false)
                     .allow_fast_rotation(true)
-                    .enabled(!grains.lost[i]),
+                    .enabled(!grains.lost[i])
+                    .user_data(i as u128),
             );
             let r = grains.radius[i];
             let mass = grains.mass[i];
@@ -112,7 +116,8 @@ impl World {
                     RigidBodyBuilder::kinematic_velocity_based()
                         .pose(Pose::new(vector(reference_point(wall)), 0.0))
                         .can_sleep(false)
-                        .ccd_enabled(false),
+                        .ccd_enabled(false)
+                        .user_data(NOT_A_GRAIN),
                 );
                 let tag = Tag {
                     material: wall.material,
@@ -234,6 +239,15 @@ impl World {
             grains.velocity[i] = v_mean;
             grains.omega[i] = w_mean;
             self.pending_bias[i] = (v_end - vector(v_mean), w_end - w_mean);
+        }
+        // rapier disables a body whose state went non-finite and puts it back where it
+        // was: hand the framework a non-finite velocity instead, so that the run stops.
+        for &handle in self.physics.quarantine().bodies() {
+            let i = bodies[handle].user_data;
+            if i != NOT_A_GRAIN {
+                grains.velocity[i as usize] = Vec2::repeat(f64::NAN);
+                grains.omega[i as usize] = f64::NAN;
+            }
         }
         for (state, wall) in self.walls.iter_mut().zip(walls) {
             state.pending_angle = state.angle + wall.motion.angular_velocity * dt;

@@ -121,3 +121,81 @@ fn bar_turning_about_its_pivot_lifts_a_grain() {
         "the grain pushes the bar down: {impulse:?}"
     );
 }
+
+/// A non-finite velocity is not hidden: rapier disables such a body and puts it back at
+/// rest, the solver hands the framework a non-finite velocity, so that the run stops.
+#[test]
+fn non_finite_velocity_stays_non_finite() {
+    let mut materials = Materials::default();
+    let mut grains = one_grain(
+        Vec2::new(0.5, 0.01),
+        Vec2::new(f64::NAN, 0.0),
+        &mut materials,
+    );
+    let still = WallMotion {
+        velocity: Vec2::zeros(),
+        angular_velocity: 0.0,
+        pivot: Vec2::zeros(),
+    };
+    let walls = [bar(
+        Vec2::new(0.0, 0.0),
+        Vec2::new(1.0, 0.0),
+        still,
+        &mut materials,
+    )];
+    materials.set_friction("grain", "bar", 0.5);
+    solve(&mut grains, &walls, &materials);
+    assert!(
+        !grains.velocity[0].x.is_finite(),
+        "v = {:?}",
+        grains.velocity[0]
+    );
+}
+
+/// A grain the framework marks lost leaves the rapier world: a grain moving through its
+/// place afterwards meets nothing.
+#[test]
+fn lost_grain_leaves_the_world() {
+    let mut materials = Materials::default();
+    let mut grains = one_grain(Vec2::zeros(), Vec2::zeros(), &mut materials);
+    let other = GrainSpec {
+        position: Vec2::new(0.05, 0.0),
+        velocity: Vec2::zeros(),
+        omega: 0.0,
+        radius: 0.01,
+        density: 1000.0,
+        material: "grain".into(),
+        fixed: false,
+    };
+    grains.push(
+        &other,
+        materials.index("grain").unwrap(),
+        InertiaModel::Disk,
+    );
+    materials.set_friction("grain", "grain", 0.5);
+    let params: RapierParams = toml::from_str("").unwrap();
+    let mut solver = sablier_rapier::Rapier::new(params.resolve("contact.rapier", 0.01).unwrap());
+    let mut report = ContactReport::default();
+    let mut step = |grains: &mut Grains, report: &mut ContactReport| {
+        let problem = ContactProblem {
+            grains,
+            walls: &[],
+            materials: &materials,
+            dt: 1e-3,
+            alert_distance: 0.01,
+        };
+        solver.solve(problem, report);
+    };
+    step(&mut grains, &mut report);
+    grains.mark_lost(0);
+    // Overlapping the lost grain's place and moving into it.
+    grains.position[1] = Vec2::new(0.015, 0.0);
+    grains.velocity[1] = Vec2::new(-1.0, 0.0);
+    step(&mut grains, &mut report);
+    assert_eq!(report.contacts, 0);
+    assert!(
+        (grains.velocity[1] - Vec2::new(-1.0, 0.0)).norm() < 1e-12,
+        "{:?}",
+        grains.velocity[1]
+    );
+}
