@@ -199,3 +199,49 @@ fn lost_grain_leaves_the_world() {
         grains.velocity[1]
     );
 }
+
+/// A circle with grains outside is an obstacle: a grain driven into it head-on stops
+/// (perfectly inelastic) and pushes it with its momentum; a drum's ring (grains inside)
+/// stops a grain driven outwards the same way. Measured: the obstacle (a rapier ball) to
+/// round-off in impulse, a mean velocity of 5e-5 m/s (soft contact); the ring, where the
+/// grain touches two segments solved by one Gauss–Seidel iteration per substep, within
+/// 0.3 % of the momentum, in velocity and impulse.
+#[test]
+fn circles_stop_grains_on_their_side() {
+    use sablier_framework::model::CircleSide;
+    let velocity = Vec2::new(0.0, -0.2);
+    for (side, start, accuracy) in [
+        (CircleSide::Outside, Vec2::new(0.0, 0.11), 1e-9_f64),
+        (CircleSide::Inside, Vec2::new(0.0, -0.09), 1e-2),
+    ] {
+        let mut materials = Materials::default();
+        let mut grains = one_grain(start, velocity, &mut materials);
+        let walls = [Wall {
+            name: "circle".into(),
+            shape: WallShape::Circle {
+                centre: Vec2::zeros(),
+                radius: 0.1,
+                side,
+            },
+            material: materials.intern("circle"),
+            motion: WallMotion {
+                velocity: Vec2::zeros(),
+                angular_velocity: 0.0,
+                pivot: Vec2::zeros(),
+            },
+        }];
+        materials.set_friction("grain", "circle", 0.3);
+        let report = solve(&mut grains, &walls, &materials);
+        let m = grains.mass[0];
+        assert!(
+            grains.velocity[0].norm() < accuracy.max(1e-3) * 0.2,
+            "{side:?}: v = {:?}",
+            grains.velocity[0]
+        );
+        assert!(
+            (report.wall_impulse[0] - m * velocity).norm() < accuracy * m * 0.2,
+            "{side:?}: impulse {:?}",
+            report.wall_impulse[0]
+        );
+    }
+}
