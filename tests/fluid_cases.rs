@@ -101,6 +101,14 @@ fn bad_fluid_input_is_refused() {
     std::fs::write(&case, text).unwrap();
     let message = refused(&case, &[], "fluid.boundaries.right");
     assert!(message.contains("has no condition"), "{message}");
+    // Grains in a fem case: the coupling does not exist yet, so they are refused rather
+    // than left out of the fluid.
+    let text = std::fs::read_to_string(&cavity).unwrap()
+        + "\n[friction]\n\"glass/glass\" = 0.5\n[[grains]]\nposition = [0.5, 0.5]\nradius = 0.01\ndensity = 2500.0\nmaterial = \"glass\"\n";
+    let case = dir.join("cavity_with_grain.toml");
+    std::fs::write(&case, text).unwrap();
+    let message = refused(&case, &[], "fluid.solver");
+    assert!(message.contains("grains"), "{message}");
 }
 
 /// The cavity case with its mesh read from a gmsh file (`file` relative to the case).
@@ -144,4 +152,25 @@ fn gmsh_meshes_run_and_bad_ones_are_refused() {
         conditions,
     );
     refused(&untagged, &[], "fluid.mesh.file");
+}
+
+/// The DFG benchmark 2D-1 (Schäfer & Turek 1996; reference values of John & Matthies
+/// 2001): steady flow past a cylinder at Re = 20 on the graded channel mesh (3.7 k
+/// nodes). Drag within 0.5 % (measured −0.17 %), the pressure difference across the
+/// cylinder within 2 % (−1.2 %), lift within 20 % (−15 %; lift is a small difference of
+/// large pressures: on a mesh twice as fine it is −2.5 %, drag −0.01 %, Δp −0.3 %).
+#[test]
+fn cylinder_in_a_channel_matches_the_dfg_benchmark() {
+    let (_, series, _) = common::run(&common::case("cylinder_channel.toml"), &[], "cylinder");
+    let last = |name: &str| *series.numbers(name).last().unwrap();
+    // c = 2 F / (ρ U_mean² D) = F / (0.5 × 1 × 0.2² × 0.1).
+    let (drag, lift) = (
+        last("fluid.obstacle.fx") / 0.002,
+        last("fluid.obstacle.fy") / 0.002,
+    );
+    let dp = last("fluid.probe.0.p") - last("fluid.probe.1.p");
+    eprintln!("c_D {drag:.5}, c_L {lift:.6}, Δp {dp:.5}");
+    assert!((drag / 5.57953523384 - 1.0).abs() < 0.005, "c_D {drag}");
+    assert!((dp / 0.11752016697 - 1.0).abs() < 0.02, "Δp {dp}");
+    assert!((lift / 0.010618948146 - 1.0).abs() < 0.2, "c_L {lift}");
 }
