@@ -121,8 +121,9 @@ impl FemSolver {
 
     /// One implicit Euler step of `dt` from the current fields.
     pub fn step(&mut self, dt: f64) -> Result<StepReport, RunError> {
+        // The porosity may have been changed since the last step (the grains moved):
+        // `previous_porosity` is the one the last step ended with.
         self.previous_velocity.clone_from(&self.fields.velocity);
-        self.previous_porosity.clone_from(&self.fields.porosity);
         let constants = StepConstants {
             density: self.constants.density,
             viscosity: self.constants.viscosity,
@@ -178,6 +179,7 @@ impl FemSolver {
                 )));
             }
         }
+        self.previous_porosity.clone_from(&self.fields.porosity);
         self.last = report;
         Ok(report)
     }
@@ -198,9 +200,11 @@ impl FemSolver {
             u = u.max(self.fields.velocity[node].abs().max());
             p = p.max(self.fields.pressure[node].abs());
         }
-        // Pressure relative to its own size, or to the dynamic pressure ρ u² where the
-        // pressure is nearly zero (a uniform stream).
-        let p = p.max(self.constants.density * u * u);
+        // Each relative to its own size or to the other's through the dynamic pressure
+        // p = ρ u², whichever is larger: a uniform stream has p ≈ 0, a fluid at rest
+        // under a force has u ≈ 0, and neither must make round-off look like a change.
+        let rho = self.constants.density;
+        let (u, p) = (u.max((p / rho).sqrt()), p.max(rho * u * u));
         let relative = |d: f64, scale: f64| {
             if d == 0.0 {
                 0.0
