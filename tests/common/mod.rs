@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use sablier::framework::Simulation;
 use sablier::framework::output::Summary;
 
 pub fn case(name: &str) -> PathBuf {
@@ -74,11 +75,38 @@ impl Series {
 
 /// Runs `case` with `overrides` into a scratch folder `label`.
 pub fn run(case_path: &Path, overrides: &[&str], label: &str) -> (Summary, Series, PathBuf) {
+    let (summary, series, out, _) = run_keeping_state(case_path, overrides, label);
+    (summary, series, out)
+}
+
+/// As [`run`], and hands back the simulation at its end time (final positions, masses).
+pub fn run_keeping_state(
+    case_path: &Path,
+    overrides: &[&str],
+    label: &str,
+) -> (Summary, Series, PathBuf, Simulation) {
     let overrides: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     let (_, mut sim) = sablier::load_case(case_path, &overrides).unwrap_or_else(|e| panic!("{e}"));
     let out = scratch(label);
     let summary = sablier::framework::run::run(&mut sim, &out, case_path, &mut |_| {})
         .unwrap_or_else(|e| panic!("{e}"));
     let series = Series::read(&out.join("series.csv"));
-    (summary, series, out)
+    (summary, series, out, sim)
+}
+
+/// Grain centres (x, y) of a ParaView frame `grains_NNNNN.vtu`.
+pub fn frame_positions(path: &Path) -> Vec<[f64; 2]> {
+    let frame = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let points = frame
+        .split("Name=\"Points\"")
+        .nth(1)
+        .expect("a Points array");
+    let values: Vec<f64> = points
+        .split_once('>')
+        .and_then(|(_, rest)| rest.split("</DataArray>").next())
+        .expect("a closed Points array")
+        .split_whitespace()
+        .map(|v| v.parse().expect("a number"))
+        .collect();
+    values.chunks(3).map(|p| [p[0], p[1]]).collect()
 }
