@@ -1,0 +1,236 @@
+//! The stress scenes of `cases/stress/` at full size (the CI tests in `tests/stress.rs`
+//! run them reduced), once per contact model: the dropped block of 2000 grains, the
+//! 1:1000 mass ratio, the 50 m/s shot, the stack of 100 (10 s), dt_max = 1 s with 400
+//! grains, and the resting pile for 1000 s (`SABLIER_STRESS_REST_END` to shorten it).
+//!
+//! Per run: status (and the error of a run that stopped), wall time, steps, retried
+//! steps, grains lost, the largest overlap against the solver's tolerance δ, the largest
+//! rise of kinetic + potential energy above an earlier value against the bound
+//! M g L δ + ½ M (L δ / dt_min)² of `tests/stress.rs` (L the grains of the deepest chain),
+//! and the kinetic energy of the last row. Writes `benches/results/pareto_stress.csv` and
+//! `pareto_stress.png` (overlap / δ and energy rise / bound per scene; above 1 fails).
+
+mod common;
+
+use std::path::Path;
+use std::time::Instant;
+
+use common::{PlotResult, Series, Table, cell, text};
+use plotters::prelude::*;
+
+/// A contact model and the overrides that select it. Rapier joins once merged.
+const MODELS: &[(&str, &[&str])] = &[("nscd", &["contact.solver=nscd"])];
+
+/// (case file, overrides, grains in the deepest contact chain).
+fn scenes(rest_end: f64) -> Vec<(&'static str, Vec<String>, f64)> {
+    vec![
+        ("drop_block.toml", vec![], 40.0),
+        ("mass_ratio.toml", vec![], 4.0),
+        ("shot_into_pile.toml", vec![], 10.0),
+        ("stack_100.toml", vec!["case.end_time=10".into()], 100.0),
+        ("large_dt.toml", vec![], 15.0),
+        (
+            "resting_pile.toml",
+            vec![format!("case.end_time={rest_end}")],
+            10.0,
+        ),
+    ]
+}
+
+struct Outcome {
+    scene: &'static str,
+    model: &'static str,
+    status: String,
+    error: String,
+    wall_time: f64,
+    simulated_time: f64,
+    steps: u64,
+    retried_steps: u64,
+    grains_lost: usize,
+    overlap_ratio: f64,
+    energy_rise: f64,
+    energy_bound: f64,
+    final_kinetic: f64,
+}
+
+fn main() {
+    let rest_end: f64 = common::env_number("SABLIER_STRESS_REST_END", 1000.0);
+    let mut outcomes = Vec::new();
+    for (model, selects) in MODELS {
+        for (file, overrides, layers) in scenes(rest_end) {
+            let mut all: Vec<String> = selects.iter().map(|s| s.to_string()).collect();
+            all.extend(overrides);
+            all.push("case.vtk=false".into());
+            all.extend(common::extra_overrides());
+            outcomes.push(run_scene(file, model, &all, layers));
+        }
+    }
+    let table = table(&outcomes);
+    table.print();
+    let results = common::results_dir();
+    let csv = table.write_csv(&results.join("pareto_stress.csv"));
+    let png = results.join("pareto_stress.png");
+    plot(&outcomes, &png).expect("pareto_stress.png is written");
+    println!("wrote {} and {}", csv.display(), png.display());
+}
+
+fn run_scene(
+    file: &'static str,
+    model: &'static str,
+    overrides: &[String],
+    layers: f64,
+) -> Outcome {
+    let path = common::case(&format!("stress/{file}"));
+    let (_, sim) = sablier::load_case(&path, overrides).unwrap_or_else(|e| panic!("{e}"));
+    let mass: f64 = sim.state.grains.mass.iter().sum();
+    let g = sim.state.gravity.norm();
+    let out = common::scratch(&format!("pareto_stress/{model}/{file}"));
+    let start = Instant::now();
+    let result = common::try_run_case(&path, overrides, &out);
+    let wall_time = common::seconds_since(start);
+    let summary_text = std::fs::read_to_string(out.join("summary.json")).unwrap_or_default();
+    let summary: serde_json::Value = serde_json::from_str(&summary_text).unwrap_or_default();
+    let number = |keys: &[&str]| {
+        keys.iter()
+            .fold(&summary, |v, k| &v[*k])
+            .as_f64()
+            .unwrap_or(f64::NAN)
+    };
+    let tolerance = number(&["solver", "tolerance"]);
+    let series = Series::read(&out.join("series.csv"));
+    let kinetic = series.numbers("kinetic_energy");
+    let potential = series.numbers("potential_energy");
+    let dt_min = series
+        .numbers("dt")
+        .into_iter()
+        .skip(1)
+        .fold(f64::INFINITY, f64::min);
+    let chain = layers * tolerance;
+    let mut lowest = f64::INFINITY;
+    let mut rise = 0.0f64;
+    for (k, p) in kinetic.iter().zip(&potential) {
+        lowest = lowest.min(k + p);
+        rise = rise.max(k + p - lowest);
+    }
+    let overlap = series
+        .numbers("max_penetration")
+        .into_iter()
+        .fold(0.0, f64::max);
+    let outcome = Outcome {
+        scene: file.trim_end_matches(".toml"),
+        model,
+        status: if result.is_ok() {
+            "completed"
+        } else {
+            "failed"
+        }
+        .into(),
+        error: result.err().unwrap_or_default(),
+        wall_time,
+        simulated_time: number(&["simulated_time"]),
+        steps: number(&["steps"]) as u64,
+        retried_steps: number(&["solver", "retried_steps"]) as u64,
+        grains_lost: number(&["grains_lost"]) as usize,
+        overlap_ratio: overlap / tolerance,
+        energy_rise: rise,
+        energy_bound: mass * g * chain + 0.5 * mass * (chain / dt_min).powi(2),
+        final_kinetic: kinetic.last().copied().unwrap_or(f64::NAN),
+    };
+    println!(
+        "{model} {file}: {} in {wall_time:.0} s {}",
+        outcome.status, outcome.error
+    );
+    outcome
+}
+
+const HEADER: [&str; 13] = [
+    "scene",
+    "model",
+    "status",
+    "wall_time_s",
+    "simulated_time_s",
+    "steps",
+    "retried_steps",
+    "grains_lost",
+    "max_overlap_over_tolerance",
+    "energy_rise_J",
+    "energy_bound_J",
+    "final_kinetic_energy_J",
+    "error",
+];
+
+fn table(outcomes: &[Outcome]) -> Table {
+    let mut table = Table::new(&HEADER);
+    for o in outcomes {
+        table.push(vec![
+            o.scene.into(),
+            o.model.into(),
+            o.status.clone(),
+            cell(o.wall_time, 4),
+            cell(o.simulated_time, 6),
+            text(o.steps),
+            text(o.retried_steps),
+            text(o.grains_lost),
+            cell(o.overlap_ratio, 4),
+            cell(o.energy_rise, 4),
+            cell(o.energy_bound, 4),
+            cell(o.final_kinetic, 4),
+            format!("\"{}\"", o.error.replace('"', "'")),
+        ]);
+    }
+    table
+}
+
+/// Bars per run: overlap / δ and energy rise / bound; a run that stopped is drawn red.
+fn plot(outcomes: &[Outcome], path: &Path) -> PlotResult {
+    common::register_font();
+    let root = BitMapBackend::new(path, (1100, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let n = outcomes.len() as f64;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(
+            "Stress scenes at full size: overlap / tolerance (left bar), energy rise / bound (right)",
+            ("sans-serif", 20),
+        )
+        .margin(15)
+        .x_label_area_size(60)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..n, 0.0..1.5)?;
+    let labels: Vec<String> = outcomes
+        .iter()
+        .map(|o| format!("{} {}", o.model, o.scene))
+        .collect();
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(outcomes.len() * 2 + 1)
+        .x_label_formatter(&|x| {
+            let k = (x - 0.5).round();
+            match (x - 0.5 - k).abs() < 0.01 && k >= 0.0 {
+                true => labels.get(k as usize).cloned().unwrap_or_default(),
+                false => String::new(),
+            }
+        })
+        .label_style(("sans-serif", 13))
+        .y_desc("ratio (above 1 fails)")
+        .draw()?;
+    for (k, o) in outcomes.iter().enumerate() {
+        let x = k as f64;
+        let colour = if o.status == "completed" { BLUE } else { RED };
+        let ratios = [o.overlap_ratio, o.energy_rise / o.energy_bound];
+        for (j, ratio) in ratios.iter().enumerate() {
+            let left = x + 0.15 + 0.35 * j as f64;
+            let bar = [(left, 0.0), (left + 0.3, ratio.min(1.5))];
+            chart.draw_series([Rectangle::new(
+                bar,
+                colour.mix(0.4 + 0.4 * j as f64).filled(),
+            )])?;
+        }
+    }
+    chart.draw_series(LineSeries::new(
+        [(0.0, 1.0), (n, 1.0)],
+        BLACK.stroke_width(2),
+    ))?;
+    root.present()?;
+    Ok(())
+}
