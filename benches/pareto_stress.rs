@@ -7,7 +7,8 @@
 //! steps, grains lost, the largest overlap against the solver's tolerance δ, the largest
 //! rise of kinetic + potential energy above an earlier value against the bound
 //! M g L δ + ½ M (L δ / dt_min)² of `tests/stress.rs` (L the grains of the deepest chain),
-//! and the kinetic energy of the last row. Writes `benches/results/pareto_stress.csv` and
+//! the kinetic energy of the last row, and how far the centre of mass sank once at rest
+//! against the L δ the overlaps explain (a creeping pile sinks further). Writes `benches/results/pareto_stress.csv` and
 //! `pareto_stress.png` (overlap / δ and energy rise / bound per scene; above 1 fails).
 
 mod common;
@@ -21,19 +22,36 @@ use plotters::prelude::*;
 /// A contact model and the overrides that select it. Rapier joins once merged.
 const MODELS: &[(&str, &[&str])] = &[("nscd", &["contact.solver=nscd"])];
 
-/// (case file, overrides, grains in the deepest contact chain).
-fn scenes(rest_end: f64) -> Vec<(&'static str, Vec<String>, f64)> {
+/// A scene at full size.
+struct Scene {
+    file: &'static str,
+    overrides: Vec<String>,
+    /// Grains in the deepest contact chain (upper estimate).
+    layers: f64,
+    /// From this time on the scene is at rest.
+    rest_from: Option<f64>,
+}
+
+fn scenes(rest_end: f64) -> Vec<Scene> {
+    let scene = |file, overrides: Vec<String>, layers, rest_from| Scene {
+        file,
+        overrides,
+        layers,
+        rest_from,
+    };
+    let rest = vec![format!("case.end_time={rest_end}")];
     vec![
-        ("drop_block.toml", vec![], 40.0),
-        ("mass_ratio.toml", vec![], 4.0),
-        ("shot_into_pile.toml", vec![], 10.0),
-        ("stack_100.toml", vec!["case.end_time=10".into()], 100.0),
-        ("large_dt.toml", vec![], 15.0),
-        (
-            "resting_pile.toml",
-            vec![format!("case.end_time={rest_end}")],
-            10.0,
+        scene("drop_block.toml", vec![], 40.0, Some(0.8)),
+        scene("mass_ratio.toml", vec![], 4.0, Some(0.3)),
+        scene("shot_into_pile.toml", vec![], 10.0, None),
+        scene(
+            "stack_100.toml",
+            vec!["case.end_time=10".into()],
+            100.0,
+            Some(0.0),
         ),
+        scene("large_dt.toml", vec![], 15.0, Some(1.0)),
+        scene("resting_pile.toml", rest, 10.0, Some(10.0)),
     ]
 }
 
@@ -51,18 +69,22 @@ struct Outcome {
     energy_rise: f64,
     energy_bound: f64,
     final_kinetic: f64,
+    /// How far the centre of mass sank below its height at rest (m), and the most the
+    /// overlaps explain, L δ; NaN for a scene that does not come to rest.
+    sink: f64,
+    sink_bound: f64,
 }
 
 fn main() {
     let rest_end: f64 = common::env_number("SABLIER_STRESS_REST_END", 1000.0);
     let mut outcomes = Vec::new();
     for (model, selects) in MODELS {
-        for (file, overrides, layers) in scenes(rest_end) {
+        for scene in scenes(rest_end) {
             let mut all: Vec<String> = selects.iter().map(|s| s.to_string()).collect();
-            all.extend(overrides);
+            all.extend(scene.overrides.iter().cloned());
             all.push("case.vtk=false".into());
             all.extend(common::extra_overrides());
-            outcomes.push(run_scene(file, model, &all, layers));
+            outcomes.push(run_scene(&scene, model, &all));
         }
     }
     let table = table(&outcomes);
@@ -74,12 +96,8 @@ fn main() {
     println!("wrote {} and {}", csv.display(), png.display());
 }
 
-fn run_scene(
-    file: &'static str,
-    model: &'static str,
-    overrides: &[String],
-    layers: f64,
-) -> Outcome {
+fn run_scene(scene: &Scene, model: &'static str, overrides: &[String]) -> Outcome {
+    let (file, layers) = (scene.file, scene.layers);
     let path = common::case(&format!("stress/{file}"));
     let (_, sim) = sablier::load_case(&path, overrides).unwrap_or_else(|e| panic!("{e}"));
     let mass: f64 = sim.state.grains.mass.iter().sum();
@@ -112,6 +130,20 @@ fn run_scene(
         lowest = lowest.min(k + p);
         rise = rise.max(k + p - lowest);
     }
+    let times = series.numbers("t");
+    let sink = match scene
+        .rest_from
+        .and_then(|t| times.iter().position(|s| *s >= t))
+    {
+        Some(start) => {
+            let lowest = potential[start..]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            (potential[start] - lowest) / (mass * g)
+        }
+        None => f64::NAN,
+    };
     let overlap = series
         .numbers("max_penetration")
         .into_iter()
@@ -135,6 +167,8 @@ fn run_scene(
         energy_rise: rise,
         energy_bound: mass * g * chain + 0.5 * mass * (chain / dt_min).powi(2),
         final_kinetic: kinetic.last().copied().unwrap_or(f64::NAN),
+        sink,
+        sink_bound: chain,
     };
     println!(
         "{model} {file}: {} in {wall_time:.0} s {}",
@@ -143,7 +177,7 @@ fn run_scene(
     outcome
 }
 
-const HEADER: [&str; 13] = [
+const HEADER: [&str; 15] = [
     "scene",
     "model",
     "status",
@@ -156,6 +190,8 @@ const HEADER: [&str; 13] = [
     "energy_rise_J",
     "energy_bound_J",
     "final_kinetic_energy_J",
+    "centre_of_mass_sink_m",
+    "sink_bound_m",
     "error",
 ];
 
@@ -175,6 +211,8 @@ fn table(outcomes: &[Outcome]) -> Table {
             cell(o.energy_rise, 4),
             cell(o.energy_bound, 4),
             cell(o.final_kinetic, 4),
+            cell(o.sink, 4),
+            cell(o.sink_bound, 4),
             format!("\"{}\"", o.error.replace('"', "'")),
         ]);
     }

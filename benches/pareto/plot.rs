@@ -65,6 +65,13 @@ fn log_range(values: impl Iterator<Item = f64>) -> std::ops::Range<f64> {
 
 fn plot_panel(points: &[Point], panel: (&str, usize, &str), area: &Area) -> PlotResult {
     let (scene, index, name) = panel;
+    let several = points
+        .iter()
+        .any(|p| p.scene == scene && p.errors.len() > 1);
+    let caption = match several {
+        true => format!("{scene}: {name}"),
+        false => scene.to_string(),
+    };
     let measured: Vec<(&Point, f64, f64)> = points
         .iter()
         .filter(|p| p.scene == scene && p.status == "completed")
@@ -85,7 +92,7 @@ fn plot_panel(points: &[Point], panel: (&str, usize, &str), area: &Area) -> Plot
     );
     let y_range = log_range(measured.iter().map(|m| m.2));
     let mut chart = ChartBuilder::on(area)
-        .caption(scene, ("sans-serif", 20))
+        .caption(caption, ("sans-serif", 20))
         .margin(12)
         .x_label_area_size(40)
         .y_label_area_size(70)
@@ -100,22 +107,19 @@ fn plot_panel(points: &[Point], panel: (&str, usize, &str), area: &Area) -> Plot
         .draw()?;
     for &(p, x, y) in &measured {
         let colour = model_colour(p.setting.model);
-        chart.draw_series([Circle::new((x, y), 5, colour.filled())])?;
-        chart.draw_series([Text::new(
-            p.setting.label.clone(),
-            (x, y),
-            ("sans-serif", 12).into_font().color(&colour),
-        )])?;
+        let font = ("sans-serif", 12).into_font().color(&colour);
+        chart.draw_series([EmptyElement::at((x, y))
+            + Circle::new((0, 0), 5, colour.filled())
+            + Text::new(p.setting.label.clone(), (7, -6), font)])?;
     }
-    let top = y_range.end / 1.5;
-    for p in failed {
+    // Failed runs (stopped unconverged) at their wall time along the top, staggered.
+    for (k, p) in failed.iter().enumerate() {
         let colour = model_colour(p.setting.model);
-        chart.draw_series([Cross::new((p.wall_time, top), 6, RED.stroke_width(2))])?;
-        chart.draw_series([Text::new(
-            format!("{} failed", p.setting.label),
-            (p.wall_time, top),
-            ("sans-serif", 12).into_font().color(&colour),
-        )])?;
+        let y = y_range.end / 1.5 / 2f64.powi(k as i32 % 3);
+        let font = ("sans-serif", 12).into_font().color(&colour);
+        chart.draw_series([EmptyElement::at((p.wall_time, y))
+            + Cross::new((0, 0), 6, RED.stroke_width(2))
+            + Text::new(format!("{} failed", p.setting.label), (7, -6), font)])?;
     }
     Ok(())
 }
