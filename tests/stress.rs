@@ -183,7 +183,12 @@ fn check_weight_carried(name: &str, run: &Outcome, from: f64, layers: f64) {
     let weight = mass * run.sim.state.gravity.norm();
     let tolerance = run.summary.solver.tolerance;
     let window = run.sim.settings.end_time - from;
-    let kinetic = 0.5 * mass * (layers * tolerance / run.sim.settings.dt_max).powi(2);
+    let times = run.series.numbers("t");
+    let dt_min = (run.series.numbers("dt").iter().zip(&times))
+        .filter(|(_, t)| **t > from)
+        .map(|(dt, _)| *dt)
+        .fold(f64::INFINITY, f64::min);
+    let kinetic = 0.5 * mass * (layers * tolerance / dt_min).powi(2);
     let bound = 2.0 * (2.0 * mass * kinetic).sqrt() / window;
     let [fx, fy] = mean_wall_force(run, from);
     assert!(
