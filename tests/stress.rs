@@ -30,16 +30,44 @@ use common::{Series, case, run_keeping_state};
 use sablier::framework::Simulation;
 use sablier::framework::output::Summary;
 
-/// A contact model and the overrides that select it. Rapier joins this list once merged.
+/// A contact model, the overrides that select it, the overlap δ it promises, and the
+/// checks it is known to fail. Rapier joins this list once merged.
 struct Model {
     name: &'static str,
     overrides: &'static [&'static str],
+    /// δ (m) from a finished run; NSCD: its contact tolerance.
+    allowance: fn(&Summary, &Simulation) -> f64,
+    /// (scene, text of the failed check): the test asserts that the model fails that
+    /// way, so that a fix shows up as a failing test to update.
+    known_limits: &'static [(&'static str, &'static str)],
 }
 
 const MODELS: &[Model] = &[Model {
     name: "nscd",
     overrides: &["contact.solver=nscd"],
+    allowance: |summary, _| summary.solver.tolerance,
+    known_limits: &[],
 }];
+
+/// Runs `checks` for `model` on `scene`; where the model has a known limit there, asserts
+/// that the checks fail with its text instead.
+fn guarded(model: &Model, scene: &str, checks: impl FnOnce() + std::panic::UnwindSafe) {
+    let limit = model.known_limits.iter().find(|(s, _)| *s == scene);
+    let Some((_, text)) = limit else {
+        return checks();
+    };
+    let failure = std::panic::catch_unwind(checks).expect_err("the known limit is gone");
+    let message = failure
+        .downcast_ref::<String>()
+        .cloned()
+        .or_else(|| failure.downcast_ref::<&str>().map(|m| m.to_string()))
+        .unwrap_or_default();
+    assert!(
+        message.contains(text),
+        "{} {scene}: expected a failure containing {text:?}, got {message:?}",
+        model.name
+    );
+}
 
 /// What a scene must satisfy beyond the common checks.
 struct Expect {
@@ -56,6 +84,8 @@ struct Outcome {
     summary: Summary,
     series: Series,
     sim: Simulation,
+    /// The overlap the model promises (m).
+    delta: f64,
 }
 
 fn run_scene(file: &str, model: &Model, overrides: &[&str]) -> Outcome {
@@ -64,10 +94,12 @@ fn run_scene(file: &str, model: &Model, overrides: &[&str]) -> Outcome {
     let label = format!("stress_{}_{}", model.name, file.trim_end_matches(".toml"));
     let path = case(&format!("stress/{file}"));
     let (summary, series, _, sim) = run_keeping_state(&path, &all, &label);
+    let delta = (model.allowance)(&summary, &sim);
     Outcome {
         summary,
         series,
         sim,
+        delta,
     }
 }
 
@@ -97,8 +129,8 @@ fn check_common(name: &str, run: &Outcome, expect: &Expect) {
     }
     assert_eq!(summary.grains_lost, 0, "{name}: grains lost");
     assert!(series.numbers("grains_lost").iter().all(|&n| n == 0.0));
-    let tolerance = summary.solver.tolerance;
-    assert!(tolerance > 0.0, "{name}: the solver reports its tolerance");
+    let tolerance = run.delta;
+    assert!(tolerance > 0.0, "{name}: the model promises an overlap");
     let grains = &sim.state.grains;
     let [x_min, y_min, x_max, y_max] = expect.bounds;
     for i in 0..grains.len() {
@@ -181,7 +213,7 @@ fn mean_wall_force(run: &Outcome, from: f64) -> [f64; 2] {
 fn check_weight_carried(name: &str, run: &Outcome, from: f64, layers: f64) {
     let mass = total_mass(&run.sim);
     let weight = mass * run.sim.state.gravity.norm();
-    let tolerance = run.summary.solver.tolerance;
+    let tolerance = run.delta;
     let window = run.sim.settings.end_time - from;
     let times = run.series.numbers("t");
     let dt_min = (run.series.numbers("dt").iter().zip(&times))
@@ -202,147 +234,158 @@ fn check_weight_carried(name: &str, run: &Outcome, from: f64, layers: f64) {
 #[test]
 fn dropped_block_stays_in_its_box() {
     for model in MODELS {
-        // 500 grains: 10 rows of 50 (the benchmark drops all 40 rows).
-        let run = run_scene("drop_block.toml", model, &["generate[0].count=500"]);
-        let expect = Expect {
-            layers: 10.0,
-            rest_from: Some(0.8),
-            bounds: [0.0, 0.0, 0.4, 1.0],
-        };
-        check_common(&format!("{} drop block", model.name), &run, &expect);
-        // The block fell the full half metre before it hit the floor.
-        let peak = run
-            .series
-            .numbers("max_speed")
-            .into_iter()
-            .fold(0.0, f64::max);
-        assert!(
-            peak > 0.9 * (2.0 * 9.81 * 0.5f64).sqrt(),
-            "peak speed {peak}"
-        );
+        guarded(model, "drop_block", || {
+            // 500 grains: 10 rows of 50 (the benchmark drops all 40 rows).
+            let run = run_scene("drop_block.toml", model, &["generate[0].count=500"]);
+            let expect = Expect {
+                layers: 10.0,
+                rest_from: Some(0.8),
+                bounds: [0.0, 0.0, 0.4, 1.0],
+            };
+            check_common(&format!("{} drop block", model.name), &run, &expect);
+            // The block fell the full half metre before it hit the floor.
+            let peak = run
+                .series
+                .numbers("max_speed")
+                .into_iter()
+                .fold(0.0, f64::max);
+            assert!(
+                peak > 0.9 * (2.0 * 9.81 * 0.5f64).sqrt(),
+                "peak speed {peak}"
+            );
+        });
     }
 }
 
 #[test]
 fn mass_ratio_of_a_thousand_holds() {
     for model in MODELS {
-        let run = run_scene("mass_ratio.toml", model, &["case.end_time=0.5"]);
-        let expect = Expect {
-            layers: 4.0,
-            rest_from: Some(0.3),
-            bounds: [0.0, 0.0, 0.1101, 0.15],
-        };
-        let name = format!("{} mass ratio", model.name);
-        check_common(&name, &run, &expect);
-        check_weight_carried(&name, &run, 0.3, expect.layers);
-        // The heavy grains rest on the light ones: none sank to the floor.
-        // The heavy grains rest on the three light rows (top near 4.5 r): none sank.
-        let grains = &run.sim.state.grains;
-        let light = grains.mass.iter().copied().fold(f64::INFINITY, f64::min);
-        for i in 0..grains.len() {
-            if grains.mass[i] > 100.0 * light && grains.position[i].x < 0.1 {
-                assert!(
-                    grains.position[i].y > 4.0 * grains.radius[i],
-                    "{name}: heavy grain {i} at {:?} sank through the light bed",
-                    grains.position[i]
-                );
+        guarded(model, "mass_ratio", || {
+            let run = run_scene("mass_ratio.toml", model, &["case.end_time=0.5"]);
+            let expect = Expect {
+                layers: 4.0,
+                rest_from: Some(0.3),
+                bounds: [0.0, 0.0, 0.1101, 0.15],
+            };
+            let name = format!("{} mass ratio", model.name);
+            check_common(&name, &run, &expect);
+            check_weight_carried(&name, &run, 0.3, expect.layers);
+            // The heavy grains rest on the three light rows (top near 4.5 r): none sank.
+            let grains = &run.sim.state.grains;
+            let light = grains.mass.iter().copied().fold(f64::INFINITY, f64::min);
+            for i in 0..grains.len() {
+                if grains.mass[i] > 100.0 * light && grains.position[i].x < 0.1 {
+                    assert!(
+                        grains.position[i].y > 4.0 * grains.radius[i],
+                        "{name}: heavy grain {i} at {:?} sank through the light bed",
+                        grains.position[i]
+                    );
+                }
             }
-        }
+        });
     }
 }
 
 #[test]
 fn shot_at_fifty_metres_per_second_into_a_pile() {
     for model in MODELS {
-        let run = run_scene("shot_into_pile.toml", model, &["case.end_time=0.2"]);
-        let expect = Expect {
-            layers: 10.0,
-            rest_from: None,
-            bounds: [0.0, 0.0, 0.3, 0.3],
-        };
-        let name = format!("{} shot", model.name);
-        check_common(&name, &run, &expect);
-        // The shot hit the pile: inelastic contacts took most of its 245 J.
-        let kinetic = run.series.numbers("kinetic_energy");
-        assert!(
-            kinetic[0] > 240.0 && kinetic[4] < 0.1 * kinetic[0],
-            "{kinetic:?}"
-        );
+        guarded(model, "shot_into_pile", || {
+            let run = run_scene("shot_into_pile.toml", model, &["case.end_time=0.2"]);
+            let expect = Expect {
+                layers: 10.0,
+                rest_from: None,
+                bounds: [0.0, 0.0, 0.3, 0.3],
+            };
+            let name = format!("{} shot", model.name);
+            check_common(&name, &run, &expect);
+            // The shot hit the pile: inelastic contacts took most of its 245 J.
+            let kinetic = run.series.numbers("kinetic_energy");
+            assert!(
+                kinetic[0] > 240.0 && kinetic[4] < 0.1 * kinetic[0],
+                "{kinetic:?}"
+            );
+        });
     }
 }
 
 #[test]
 fn stack_of_a_hundred_carries_its_weight() {
     for model in MODELS {
-        let run = run_scene("stack_100.toml", model, &[]);
-        let expect = Expect {
-            layers: 100.0,
-            rest_from: Some(0.0),
-            bounds: [-0.00505, 0.0, 0.00505, 2.0],
-        };
-        let name = format!("{} stack of 100", model.name);
-        check_common(&name, &run, &expect);
-        // Oracle: the walls carry N m g, all of it on the floor: the column stands
-        // straight, clear of the side walls.
-        check_weight_carried(&name, &run, 0.1, expect.layers);
-        for wall in ["left", "right"] {
-            for axis in ["fx", "fy"] {
-                let forces = run.series.numbers(&format!("wall.{wall}.{axis}"));
-                assert!(
-                    forces.iter().all(|f| *f == 0.0),
-                    "{name}: {wall} {forces:?}"
-                );
+        guarded(model, "stack_100", || {
+            let run = run_scene("stack_100.toml", model, &[]);
+            let expect = Expect {
+                layers: 100.0,
+                rest_from: Some(0.0),
+                bounds: [-0.00505, 0.0, 0.00505, 2.0],
+            };
+            let name = format!("{} stack of 100", model.name);
+            check_common(&name, &run, &expect);
+            // Oracle: the walls carry N m g, all of it on the floor: the column stands
+            // straight, clear of the side walls.
+            check_weight_carried(&name, &run, 0.1, expect.layers);
+            for wall in ["left", "right"] {
+                for axis in ["fx", "fy"] {
+                    let forces = run.series.numbers(&format!("wall.{wall}.{axis}"));
+                    assert!(
+                        forces.iter().all(|f| *f == 0.0),
+                        "{name}: {wall} {forces:?}"
+                    );
+                }
             }
-        }
+        });
     }
 }
 
 #[test]
 fn step_adapts_when_dt_max_is_one_second() {
     for model in MODELS {
-        let run = run_scene(
-            "large_dt.toml",
-            model,
-            &["generate[0].count=150", "case.end_time=1.0"],
-        );
-        let expect = Expect {
-            layers: 15.0,
-            rest_from: Some(1.0),
-            bounds: [0.0, 0.0, 0.2, 0.5],
-        };
-        let name = format!("{} dt_max = 1 s", model.name);
-        check_common(&name, &run, &expect);
-        // The step stayed below half the alert distance over the fall speed plus what
-        // gravity adds up to the next output time (0.5 s).
-        let alert = run.sim.state.alert_distance;
-        for (t, dt) in run.series.numbers("t").iter().zip(run.series.numbers("dt")) {
-            assert!(
-                dt <= 0.5 * alert / (9.81 * 1e-3),
-                "{name}: t = {t}: mean dt {dt} s"
+        guarded(model, "large_dt", || {
+            let run = run_scene(
+                "large_dt.toml",
+                model,
+                &["generate[0].count=150", "case.end_time=1.0"],
             );
-        }
+            let expect = Expect {
+                layers: 15.0,
+                rest_from: Some(1.0),
+                bounds: [0.0, 0.0, 0.2, 0.5],
+            };
+            let name = format!("{} dt_max = 1 s", model.name);
+            check_common(&name, &run, &expect);
+            // The step stayed below half the alert distance over the fall speed plus what
+            // gravity adds up to the next output time (0.5 s).
+            let alert = run.sim.state.alert_distance;
+            for (t, dt) in run.series.numbers("t").iter().zip(run.series.numbers("dt")) {
+                assert!(
+                    dt <= 0.5 * alert / (9.81 * 1e-3),
+                    "{name}: t = {t}: mean dt {dt} s"
+                );
+            }
+        });
     }
 }
 
 #[test]
 fn resting_pile_neither_creeps_nor_jitters() {
     for model in MODELS {
-        // 30 s: 3000 steps of the pile at rest, enough for a creep at the velocity the
-        // tolerance allows (δ/dt = 1.9e-5 m/s) to move grains by 0.2 r.
-        let run = run_scene(
-            "resting_pile.toml",
-            model,
-            &["case.end_time=30", "case.output_every=5"],
-        );
-        let expect = Expect {
-            layers: 10.0,
-            rest_from: Some(5.0),
-            bounds: [0.0, 0.0, 0.2, 0.31],
-        };
-        let name = format!("{} resting pile", model.name);
-        check_common(&name, &run, &expect);
-        check_weight_carried(&name, &run, 5.0, expect.layers);
-        check_no_creep(&name, &run, 5.0, expect.layers);
+        guarded(model, "resting_pile", || {
+            // 30 s: 3000 steps of the pile at rest, enough for a creep at the velocity the
+            // tolerance allows (δ/dt = 1.9e-5 m/s) to move grains by 0.2 r.
+            let run = run_scene(
+                "resting_pile.toml",
+                model,
+                &["case.end_time=30", "case.output_every=5"],
+            );
+            let expect = Expect {
+                layers: 10.0,
+                rest_from: Some(5.0),
+                bounds: [0.0, 0.0, 0.2, 0.31],
+            };
+            let name = format!("{} resting pile", model.name);
+            check_common(&name, &run, &expect);
+            check_weight_carried(&name, &run, 5.0, expect.layers);
+            check_no_creep(&name, &run, 5.0, expect.layers);
+        });
     }
 }
 
@@ -354,7 +397,7 @@ fn check_no_creep(name: &str, run: &Outcome, from: f64, layers: f64) {
     let times = run.series.numbers("t");
     let potential = run.series.numbers("potential_energy");
     let start = times.iter().position(|t| *t >= from).expect("rows at rest");
-    let bound = mass * g * layers * run.summary.solver.tolerance;
+    let bound = mass * g * layers * run.delta;
     for k in start..times.len() {
         let sink = potential[start] - potential[k];
         assert!(
