@@ -19,7 +19,9 @@
 //!
 //! Settings: NSCD tolerance 1e-2 … 1e-5 of the scene's smallest radius, relaxation 0.5,
 //! warm start off, dt_max 2e-3 and 5e-4 s, each changed alone from tolerance 1e-4 r,
-//! relaxation 1, warm start, dt_max 1e-3 s. `SABLIER_PARETO_SCENES` (comma-separated
+//! relaxation 1, warm start, dt_max 1e-3 s; rapier (when registered) substeps 1 and 16,
+//! 4 iterations, contact natural frequency 300 and 30000 Hz, dt_max 2e-3 and 5e-4 s,
+//! each changed alone from its defaults at dt_max 1e-3 s. `SABLIER_PARETO_SCENES` (comma-separated
 //! scene names) runs a subset. Writes `benches/results/pareto.csv` and `pareto.png`.
 
 mod common;
@@ -42,6 +44,17 @@ struct Setting {
 }
 
 impl Setting {
+    fn rapier(label: &str, extra: &[&str]) -> Setting {
+        let mut overrides = vec!["contact.solver=rapier".to_string()];
+        overrides.extend(extra.iter().map(|s| s.to_string()));
+        Setting {
+            model: "rapier",
+            label: label.into(),
+            tolerance_fraction: None,
+            overrides,
+        }
+    }
+
     fn nscd(label: &str, fraction: f64, extra: &[&str]) -> Setting {
         let mut overrides = vec!["contact.solver=nscd".to_string()];
         overrides.extend(extra.iter().map(|s| s.to_string()));
@@ -69,9 +82,42 @@ const NSCD_BASE: [&str; 3] = [
     "case.dt_max=1e-3",
 ];
 
-/// The sweep of every contact model. Rapier's (iterations, substeps, softness, dt_max)
-/// joins here once merged.
+/// The sweep of every registered contact model.
 fn settings() -> Vec<Setting> {
+    let mut all = nscd_settings();
+    if sablier::builtin_registry().contact.contains_key("rapier") {
+        all.extend(rapier_settings());
+    }
+    all
+}
+
+/// rapier from its defaults (4 substeps, 1 iteration, contact natural frequency 3000 Hz)
+/// and dt_max 1 ms, one thing changed at a time.
+fn rapier_settings() -> Vec<Setting> {
+    let base = "case.dt_max=1e-3";
+    [
+        ("defaults", vec![base]),
+        ("substeps 1", vec![base, "contact.rapier.substeps=1"]),
+        ("substeps 16", vec![base, "contact.rapier.substeps=16"]),
+        ("iterations 4", vec![base, "contact.rapier.iterations=4"]),
+        (
+            "soft 300 Hz",
+            vec![base, "contact.rapier.natural_frequency=300"],
+        ),
+        (
+            "stiff 3e4 Hz",
+            vec![base, "contact.rapier.natural_frequency=30000"],
+        ),
+        ("dt 2e-3", vec!["case.dt_max=2e-3"]),
+        ("dt 5e-4", vec!["case.dt_max=5e-4"]),
+    ]
+    .iter()
+    .map(|(label, extra)| Setting::rapier(label, extra))
+    .collect()
+}
+
+/// NSCD from tolerance 1e-4 r, relaxation 1, warm start, dt_max 1 ms.
+fn nscd_settings() -> Vec<Setting> {
     let base = |label: &str, fraction: f64, change: &[&str]| {
         let mut extra: Vec<&str> = NSCD_BASE
             .iter()

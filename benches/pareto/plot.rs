@@ -39,7 +39,7 @@ pub fn plot(points: &[Point], path: &Path) -> PlotResult {
     let root = BitMapBackend::new(path, (1600, 80 + 450 * rows as u32)).into_drawing_area();
     root.fill(&WHITE)?;
     let root = root.titled(
-        "Run time against error: one point per setting (blue NSCD)",
+        "Run time against error: one point per setting (blue NSCD, orange rapier)",
         ("sans-serif", 26),
     )?;
     let areas = root.split_evenly((rows, COLUMNS));
