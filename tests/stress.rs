@@ -42,12 +42,35 @@ struct Model {
     known_limits: &'static [(&'static str, &'static str)],
 }
 
-const MODELS: &[Model] = &[Model {
-    name: "nscd",
-    overrides: &["contact.solver=nscd"],
-    allowance: |summary, _| summary.solver.tolerance,
-    known_limits: &[],
-}];
+const MODELS: &[Model] = &[
+    Model {
+        name: "nscd",
+        overrides: &["contact.solver=nscd"],
+        allowance: |summary, _| summary.solver.tolerance,
+        known_limits: &[],
+    },
+    // rapier has no convergence tolerance: its soft contacts overlap by 0.5–1.3 % of a
+    // radius on the plane and the pile at its defaults (README, "The rapier baseline"),
+    // so δ is taken as 1 % of the smallest radius.
+    Model {
+        name: "rapier",
+        overrides: &["contact.solver=rapier"],
+        allowance: |_, sim| 0.01 * sim.state.grains.min_radius().expect("grains"),
+        // Known limits of the baseline at its defaults, each the first check it fails
+        // (README, "Stress tests"): overlaps of 1.25 % (dropped block), 1.1 % (shot) and
+        // 6.1 % (resting pile) of r_min; a grain of the 1:1000 bed pushed 0.14 mm into
+        // the floor and one 0.05 mm into a wall with dt_max = 1 s; the stack of
+        // 100 gains 7.8 J and throws 5 grains out of the domain within 1 s.
+        known_limits: &[
+            ("drop_block", "overlap"),
+            ("mass_ratio", "left its box"),
+            ("shot_into_pile", "overlap"),
+            ("stack_100", "grains lost"),
+            ("large_dt", "left its box"),
+            ("resting_pile", "overlap"),
+        ],
+    },
+];
 
 /// Runs `checks` for `model` on `scene`; where the model has a known limit there, asserts
 /// that the checks fail with its text instead.
