@@ -1,5 +1,5 @@
 //! The stress scenes of `cases/stress/` at full size (the CI tests in `tests/stress.rs`
-//! run them reduced), once per contact model: the dropped block of 2000 grains, the
+//! run them reduced), once per contact model (rapier: δ = 1 % of the smallest radius): the dropped block of 2000 grains, the
 //! 1:1000 mass ratio, the 50 m/s shot, the stack of 100 (10 s), dt_max = 1 s with 400
 //! grains, and the resting pile for 1000 s (`SABLIER_STRESS_REST_END` to shorten it).
 //!
@@ -19,8 +19,11 @@ use std::time::Instant;
 use common::{PlotResult, Series, Table, cell, text};
 use plotters::prelude::*;
 
-/// A contact model and the overrides that select it. Rapier joins once merged.
-const MODELS: &[(&str, &[&str])] = &[("nscd", &["contact.solver=nscd"])];
+/// Each contact model and the overrides that select it.
+const MODELS: &[(&str, &[&str])] = &[
+    ("nscd", &["contact.solver=nscd"]),
+    ("rapier", &["contact.solver=rapier"]),
+];
 
 /// A scene at full size.
 struct Scene {
@@ -114,7 +117,11 @@ fn run_scene(scene: &Scene, model: &'static str, overrides: &[String]) -> Outcom
             .as_f64()
             .unwrap_or(f64::NAN)
     };
-    let tolerance = number(&["solver", "tolerance"]);
+    // rapier has no tolerance (null): δ is 1 % of the smallest radius, as in the tests.
+    let tolerance = match number(&["solver", "tolerance"]) {
+        t if t.is_finite() => t,
+        _ => 0.01 * sim.state.grains.min_radius().expect("grains"),
+    };
     let series = Series::read(&out.join("series.csv"));
     let kinetic = series.numbers("kinetic_energy");
     let potential = series.numbers("potential_energy");
