@@ -4,10 +4,10 @@
 
 use std::time::Instant;
 
-use faer::MatMut;
-use faer::linalg::solvers::Solve;
+use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::sparse::SparseColMat;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::linalg::lu::{LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
+use faer::{Conj, MatMut, Par};
 use sablier_framework::{RunError, Vec2};
 use sablier_mesh::Mesh;
 
@@ -62,6 +62,27 @@ pub struct StepReport {
     pub solve_time: f64,
 }
 
+/// Threads of the numeric LU and its solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LuThreads {
+    /// faer's global parallelism (rayon's pool unless the program set it).
+    Global,
+    /// One thread, default: on the 2-core machine, benches/fem.rs measured the numeric
+    /// LU 7-30 % faster this way than on rayon from 7 k to 600 k unknowns (25 % slower
+    /// at 3 k), and the factors' bits then depend on no pool size.
+    #[default]
+    Sequential,
+}
+
+impl LuThreads {
+    fn par(self) -> Par {
+        match self {
+            LuThreads::Global => faer::get_global_parallelism(),
+            LuThreads::Sequential => Par::Seq,
+        }
+    }
+}
+
 pub struct FemSolver {
     pub mesh: Mesh,
     pub triangles: Vec<P1Triangle>,
@@ -70,7 +91,13 @@ pub struct FemSolver {
     pub newton: NewtonSettings,
     pub fields: Fields,
     pattern: Pattern,
+    pub lu_threads: LuThreads,
     symbolic_lu: SymbolicLu<usize>,
+    /// Factors and workspace kept between factorisations: no allocation per Newton
+    /// iteration.
+    numeric_lu: NumericLu<usize, f64>,
+    lu_scratch: MemBuffer,
+    lu_scratch_par: Par,
     matrix: SparseColMat<usize, f64>,
     system: System,
     previous_velocity: Vec<Vec2>,
@@ -94,8 +121,11 @@ impl FemSolver {
             .map(|&t| P1Triangle::new(mesh.nodes(), t))
             .collect();
         let pattern = Pattern::new(mesh.nodes().len(), mesh.triangles());
-        let symbolic_lu = SymbolicLu::try_new(pattern.symbolic.as_ref())
-            .map_err(|e| format!("symbolic LU factorisation failed: {e:?}"))?;
+        let symbolic_lu =
+            factorize_symbolic_lu(pattern.symbolic.as_ref(), LuSymbolicParams::default())
+                .map_err(|e| format!("symbolic LU factorisation failed: {e:?}"))?;
+        let lu_scratch_par = LuThreads::default().par();
+        let lu_scratch = lu_scratch(&symbolic_lu, lu_scratch_par)?;
         let matrix = SparseColMat::new(
             pattern.symbolic.clone(),
             vec![0.0; pattern.symbolic.row_idx().len()],
@@ -112,7 +142,11 @@ impl FemSolver {
             newton,
             fields,
             pattern,
+            lu_threads: LuThreads::default(),
             symbolic_lu,
+            numeric_lu: NumericLu::new(),
+            lu_scratch,
+            lu_scratch_par,
             matrix,
             system,
             last: StepReport::default(),
@@ -152,7 +186,20 @@ impl FemSolver {
             );
             report.assembly_time += clock.elapsed().as_secs_f64();
             let clock = Instant::now();
-            let lu = Lu::try_new_with_symbolic(self.symbolic_lu.clone(), self.matrix.as_ref())
+            let par = self.lu_threads.par();
+            if par != self.lu_scratch_par {
+                self.lu_scratch = lu_scratch(&self.symbolic_lu, par).map_err(stage)?;
+                self.lu_scratch_par = par;
+            }
+            let lu = self
+                .symbolic_lu
+                .factorize_numeric_lu(
+                    &mut self.numeric_lu,
+                    self.matrix.as_ref(),
+                    par,
+                    MemStack::new(&mut self.lu_scratch),
+                    Default::default(),
+                )
                 .map_err(|e| stage(format!("LU factorisation failed ({e:?}): singular system")))?;
             report.factorisation_time += clock.elapsed().as_secs_f64();
             let clock = Instant::now();
@@ -160,11 +207,12 @@ impl FemSolver {
                 *c = -r;
             }
             let n = self.correction.len();
-            lu.solve_in_place(MatMut::from_column_major_slice_mut(
-                &mut self.correction,
-                n,
-                1,
-            ));
+            lu.solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(&mut self.correction, n, 1),
+                par,
+                MemStack::new(&mut self.lu_scratch),
+            );
             report.solve_time += clock.elapsed().as_secs_f64();
             report.iterations = iteration;
             report.correction = self.apply_correction()?;
@@ -219,6 +267,15 @@ impl FemSolver {
             .map(|n| -self.system.reaction[n])
             .sum()
     }
+}
+
+/// Workspace for a numeric factorisation and a one-column solve with `par` (faer's
+/// requirement depends on the thread count).
+fn lu_scratch(symbolic: &SymbolicLu<usize>, par: Par) -> Result<MemBuffer, String> {
+    let req = symbolic
+        .factorize_numeric_lu_scratch::<f64>(par, Default::default())
+        .or(symbolic.solve_in_place_scratch::<f64>(1, par));
+    MemBuffer::try_new(req).map_err(|e| format!("LU workspace: {e}"))
 }
 
 fn stage(message: String) -> RunError {
