@@ -89,33 +89,14 @@ impl Channel {
                 ),
             ));
         }
-        for (name, value) in [
+        GenerateError::check_positive(&[
             ("radius", self.radius),
             ("size", self.size),
             ("obstacle_size", self.obstacle_size),
-        ] {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(bad(name, format!("must be positive, got {value}")));
-            }
-        }
-        if self.obstacle_size > self.size {
-            return Err(bad(
-                "obstacle_size",
-                format!(
-                    "must be at most size ({}), got {}",
-                    self.size, self.obstacle_size
-                ),
-            ));
-        }
-        if self.obstacle_size > self.radius {
-            return Err(bad(
-                "obstacle_size",
-                format!(
-                    "must be at most radius ({}), got {}",
-                    self.radius, self.obstacle_size
-                ),
-            ));
-        }
+        ])?;
+        let obstacle_size = ("obstacle_size", self.obstacle_size);
+        GenerateError::check_at_most(obstacle_size, ("size", self.size))?;
+        GenerateError::check_at_most(obstacle_size, ("radius", self.radius))?;
         if !(1.0..=MAX_GROWTH).contains(&self.growth) {
             let message = format!("must be in [1, {MAX_GROWTH}], got {}", self.growth);
             return Err(bad("growth", message));

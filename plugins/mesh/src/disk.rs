@@ -38,20 +38,8 @@ impl Disk {
         if !self.centre.iter().all(|c| c.is_finite()) {
             return Err(bad("centre", "must be finite".into()));
         }
-        for (name, value) in [("radius", self.radius), ("size", self.size)] {
-            if !(value > 0.0 && value.is_finite()) {
-                return Err(bad(name, format!("must be positive, got {value}")));
-            }
-        }
-        if self.size > self.radius {
-            return Err(bad(
-                "size",
-                format!(
-                    "must be at most radius ({}), got {}",
-                    self.radius, self.size
-                ),
-            ));
-        }
+        GenerateError::check_positive(&[("radius", self.radius), ("size", self.size)])?;
+        GenerateError::check_at_most(("size", self.size), ("radius", self.radius))?;
         let triangles = self.estimated_triangles();
         if triangles > MAX_TRIANGLES {
             return Err(bad(

@@ -55,6 +55,32 @@ impl GenerateError {
     pub(crate) fn parameter(parameter: &'static str, message: String) -> Self {
         GenerateError::Parameter { parameter, message }
     }
+
+    /// The first of `lengths` that is not a positive finite number.
+    pub(crate) fn check_positive(lengths: &[(&'static str, f64)]) -> Result<(), Self> {
+        match lengths.iter().find(|(_, v)| !(*v > 0.0 && v.is_finite())) {
+            Some(&(name, value)) => Err(Self::parameter(
+                name,
+                format!("must be positive, got {value}"),
+            )),
+            None => Ok(()),
+        }
+    }
+
+    /// `name` = `value` must not exceed `limit_name` = `limit`.
+    pub(crate) fn check_at_most(
+        (name, value): (&'static str, f64),
+        (limit_name, limit): (&'static str, f64),
+    ) -> Result<(), Self> {
+        if value > limit {
+            Err(Self::parameter(
+                name,
+                format!("must be at most {limit_name} ({limit}), got {value}"),
+            ))
+        } else {
+            Ok(())
+        }
+    }
 }
 
 /// A checked triangle mesh. Fields are read-only after [`Mesh::new`].
