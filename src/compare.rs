@@ -191,11 +191,13 @@ fn number(x: f64) -> String {
     }
 }
 
-fn cells(row: &Row) -> [String; 9] {
+/// A row's cells in `HEADER` order, wall time through `time` and other reals through
+/// `number`.
+fn cells(row: &Row, time: fn(f64) -> String, number: fn(f64) -> String) -> [String; 9] {
     [
         row.model.clone(),
         row.status.clone(),
-        format!("{:.2}", row.wall_time),
+        time(row.wall_time),
         row.steps.to_string(),
         number(row.max_penetration),
         number(row.mean_penetration),
@@ -207,7 +209,10 @@ fn cells(row: &Row) -> [String; 9] {
 
 /// The table as aligned text (empty cells read `—`).
 pub fn table(rows: &[Row]) -> String {
-    let body: Vec<[String; 9]> = rows.iter().map(cells).collect();
+    let body: Vec<[String; 9]> = rows
+        .iter()
+        .map(|row| cells(row, |t| format!("{t:.2}"), number))
+        .collect();
     let width = |k: usize| {
         body.iter()
             .map(|c| c[k].chars().count().max(1))
@@ -243,18 +248,8 @@ pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
     };
     let mut text = HEADER.join(",") + "\n";
     for row in rows {
-        let status = row.status.replace([',', '\n'], ";");
-        let values = [
-            row.model.clone(),
-            status,
-            full(row.wall_time),
-            row.steps.to_string(),
-            full(row.max_penetration),
-            full(row.mean_penetration),
-            full(row.energy_drift),
-            row.grains_lost.to_string(),
-            full(row.oracle_error),
-        ];
+        let mut values = cells(row, full, full);
+        values[1] = values[1].replace([',', '\n'], ";");
         text += &(values.join(",") + "\n");
     }
     std::fs::write(path, text)
