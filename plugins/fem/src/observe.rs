@@ -23,6 +23,18 @@ impl Probe {
             })
         })
     }
+
+    /// Velocity and pressure at the probe.
+    pub fn sample(&self, solver: &FemSolver) -> (Vec2, f64) {
+        let (nodes, w) = (solver.triangles[self.triangle].nodes, self.weights);
+        let u = (0..3)
+            .map(|a| w[a] * solver.fields.velocity[nodes[a]])
+            .sum();
+        let p = (0..3)
+            .map(|a| w[a] * solver.fields.pressure[nodes[a]])
+            .sum();
+        (u, p)
+    }
 }
 
 /// Column names, in the order `observe` writes them.
@@ -62,28 +74,18 @@ pub fn observe(solver: &FemSolver, probes: &[Probe], values: &mut Vec<Observatio
         * solver.constants.density;
     let max_speed = fields.velocity.iter().map(|u| u.norm()).fold(0.0, f64::max);
     values.extend([solver.last.iterations as f64, kinetic, max_speed].map(Observation::Number));
-    let tags = solver.mesh.tags().len();
-    let (mut flux, mut open_force) = (vec![0.0; tags], vec![Vec2::zeros(); tags]);
+    // Open boundaries own no node (so have no reaction): their force is p n.
+    let (flux, mut force) = (solver.boundary_fluxes(), solver.reaction_forces());
     for edge in &solver.conditions.edges {
-        let [a, b] = edge.nodes;
-        let mean = 0.5 * (fields.velocity[a] + fields.velocity[b]);
-        flux[edge.tag] += mean.dot(&edge.normal_length);
         if let Some(pressure) = solver.conditions.open_pressure[edge.tag] {
-            open_force[edge.tag] += pressure * edge.normal_length;
+            force[edge.tag] += pressure * edge.normal_length;
         }
     }
-    for tag in 0..tags {
-        let force = match solver.conditions.open_pressure[tag] {
-            Some(_) => open_force[tag],
-            None => solver.reaction_force(tag),
-        };
-        values.extend([flux[tag], force.x, force.y].map(Observation::Number));
+    for (flux, force) in flux.iter().zip(&force) {
+        values.extend([*flux, force.x, force.y].map(Observation::Number));
     }
     for probe in probes {
-        let tri = &solver.triangles[probe.triangle];
-        let w = probe.weights;
-        let u: Vec2 = (0..3).map(|a| w[a] * fields.velocity[tri.nodes[a]]).sum();
-        let p: f64 = (0..3).map(|a| w[a] * fields.pressure[tri.nodes[a]]).sum();
+        let (u, p) = probe.sample(solver);
         values.extend([u.x, u.y, p].map(Observation::Number));
     }
 }

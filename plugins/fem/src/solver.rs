@@ -263,13 +263,27 @@ impl FemSolver {
         Ok(relative(du, u).max(relative(dp, p)))
     }
 
-    /// The traction the fluid exerts on the boundary nodes owned by `tag`, summed (N per
-    /// unit depth): minus the reactions of the last assembly.
-    pub fn reaction_force(&self, tag: usize) -> Vec2 {
-        (0..self.mesh.nodes().len())
-            .filter(|&n| self.conditions.owner[n] == Some(tag))
-            .map(|n| -self.system.reaction[n])
-            .sum()
+    /// Per tag, the outward flux ∫ u·n over its edges (m²/s per unit depth; exact for P1).
+    pub fn boundary_fluxes(&self) -> Vec<f64> {
+        let mut flux = vec![0.0; self.mesh.tags().len()];
+        for edge in &self.conditions.edges {
+            let [a, b] = edge.nodes;
+            let mean = 0.5 * (self.fields.velocity[a] + self.fields.velocity[b]);
+            flux[edge.tag] += mean.dot(&edge.normal_length);
+        }
+        flux
+    }
+
+    /// Per tag, the traction the fluid exerts on the boundary nodes the tag owns, summed
+    /// (N per unit depth): minus the reactions of the last assembly.
+    pub fn reaction_forces(&self) -> Vec<Vec2> {
+        let mut force = vec![Vec2::zeros(); self.mesh.tags().len()];
+        for (node, owner) in self.conditions.owner.iter().enumerate() {
+            if let Some(tag) = owner {
+                force[*tag] -= self.system.reaction[node];
+            }
+        }
+        force
     }
 }
 

@@ -35,12 +35,10 @@ const V_1000: [f64; 17] = [
 
 fn velocity_at(fluid: &FemFluid, point: Vec2) -> Vec2 {
     let solver = &fluid.solver;
-    let probe = sablier_fem::observe::Probe::locate(&solver.triangles, solver.mesh.nodes(), point)
-        .expect("inside the cavity");
-    let tri = &solver.triangles[probe.triangle];
-    (0..3)
-        .map(|a| probe.weights[a] * solver.fields.velocity[tri.nodes[a]])
-        .sum()
+    sablier_fem::observe::Probe::locate(&solver.triangles, solver.mesh.nodes(), point)
+        .expect("inside the cavity")
+        .sample(solver)
+        .0
 }
 
 /// Steps with dt = 0.1 until the largest velocity change of a step is below 1e-6

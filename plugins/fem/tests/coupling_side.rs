@@ -45,17 +45,7 @@ fn box_solver(top: BoundarySpec) -> FemSolver {
 }
 
 fn outflow(solver: &FemSolver) -> f64 {
-    let top = solver.mesh.tag_index("top").unwrap();
-    solver
-        .conditions
-        .edges
-        .iter()
-        .filter(|e| e.tag == top)
-        .map(|e| {
-            0.5 * (solver.fields.velocity[e.nodes[0]] + solver.fields.velocity[e.nodes[1]])
-                .dot(&e.normal_length)
-        })
-        .sum()
+    solver.boundary_fluxes()[solver.mesh.tag_index("top").unwrap()]
 }
 
 /// Grains filling 10 % of a closed box in one step push out through the open top the

@@ -74,7 +74,7 @@ fn wall_shear_is_mu_du_dy() {
         let fluid = solved(cells);
         let solver = &fluid.solver;
         ["bottom", "top"]
-            .map(|tag| solver.reaction_force(solver.mesh.tag_index(tag).unwrap()))
+            .map(|tag| solver.reaction_forces()[solver.mesh.tag_index(tag).unwrap()])
             .iter()
             .map(|f| (f.x - 8.0).abs().max(f.y.abs()))
             .fold(0.0, f64::max)

@@ -41,19 +41,8 @@ fn pressure_drop_across_the_bed_is_ergun() {
         "Δp {drop} vs Ergun {ergun}"
     );
     // Mass is conserved exactly: what enters leaves.
-    let flux = |tag: &str| {
-        let tag = solver.mesh.tag_index(tag).unwrap();
-        solver
-            .conditions
-            .edges
-            .iter()
-            .filter(|e| e.tag == tag)
-            .map(|e| {
-                0.5 * (solver.fields.velocity[e.nodes[0]] + solver.fields.velocity[e.nodes[1]])
-                    .dot(&e.normal_length)
-            })
-            .sum::<f64>()
-    };
+    let fluxes = solver.boundary_fluxes();
+    let flux = |tag: &str| fluxes[solver.mesh.tag_index(tag).unwrap()];
     let (inflow, outflow) = (flux("left"), flux("right"));
     assert!(
         (inflow + speed).abs() < 1e-12 && (outflow - speed).abs() < 1e-9 * speed,
