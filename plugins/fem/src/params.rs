@@ -24,6 +24,21 @@ pub struct FemParams {
     /// largest velocity (or of 1 m/s when the fluid is at rest). Default 1e-8.
     #[serde(default = "default_newton_tolerance")]
     pub newton_tolerance: f64,
+    /// Solve each Newton correction by GMRES preconditioned with the LU of an earlier
+    /// Jacobian, refactorising only when GMRES does not converge; false: a new LU per
+    /// Newton iteration and a direct solve. Default true.
+    #[serde(default = "yes")]
+    pub jacobian_reuse: bool,
+    /// GMRES stops when ‖J δ + r‖ ≤ this × ‖r‖, in (0, 1). Default 1e-10.
+    #[serde(default = "default_krylov_tolerance")]
+    pub krylov_tolerance: f64,
+    /// GMRES iterations before the LU is refreshed, 1 to 1000. Default 10.
+    #[serde(default = "default_max_krylov_iterations")]
+    pub max_krylov_iterations: usize,
+    /// `"single"` (f32 factors, a preconditioner only: every solve goes through GMRES)
+    /// or `"double"`. Default `"single"`.
+    #[serde(default = "default_lu_precision")]
+    pub lu_precision: String,
     /// A fixed porosity field (this fluid side of the coupling).
     #[serde(default)]
     pub porosity: PorositySpec,
@@ -42,6 +57,22 @@ fn default_newton_iterations() -> usize {
 
 fn default_newton_tolerance() -> f64 {
     1e-8
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn default_krylov_tolerance() -> f64 {
+    1e-10
+}
+
+fn default_max_krylov_iterations() -> usize {
+    10
+}
+
+fn default_lu_precision() -> String {
+    "single".into()
 }
 
 /// A boundary condition.

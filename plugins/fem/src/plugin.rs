@@ -9,6 +9,8 @@ use sablier_framework::{
 
 use crate::assembly::Fields;
 use crate::boundary::resolve;
+use crate::linear::LinearSettings;
+use crate::lu::FactorPrecision;
 use crate::observe::{Probe, observable_names, observe};
 use crate::params::{FemParams, PorositySpec};
 use crate::{FemSolver, FluidConstants, NewtonSettings};
@@ -86,8 +88,10 @@ impl FemFluid {
             max_iterations: params.newton_iterations,
             tolerance: newton_tolerance,
         };
-        let solver = FemSolver::new(mesh, conditions, constants, newton, fields)
+        let linear = linear_settings(&params)?;
+        let mut solver = FemSolver::new(mesh, conditions, constants, newton, fields)
             .map_err(|m| InputError::at("fluid.mesh", m))?;
+        solver.linear.settings = linear;
         let probes = params
             .probes
             .iter()
@@ -100,6 +104,39 @@ impl FemFluid {
             .collect::<Result<_, _>>()?;
         Ok(FemFluid { solver, probes })
     }
+}
+
+fn linear_settings(params: &FemParams) -> Result<LinearSettings, InputError> {
+    let tolerance = params.krylov_tolerance;
+    if !(tolerance > 0.0 && tolerance < 1.0) {
+        return Err(InputError::at(
+            "fluid.krylov_tolerance",
+            format!("must be in (0, 1), got {tolerance}"),
+        ));
+    }
+    let cap = params.max_krylov_iterations;
+    if !(1..=1000).contains(&cap) {
+        return Err(InputError::at(
+            "fluid.max_krylov_iterations",
+            format!("must be from 1 to 1000, got {cap}"),
+        ));
+    }
+    let factor_precision = match params.lu_precision.as_str() {
+        "single" => FactorPrecision::Single,
+        "double" => FactorPrecision::Double,
+        other => {
+            return Err(InputError::at(
+                "fluid.lu_precision",
+                format!("must be \"single\" or \"double\", got {other:?}"),
+            ));
+        }
+    };
+    Ok(LinearSettings {
+        jacobian_reuse: params.jacobian_reuse,
+        krylov_tolerance: tolerance,
+        max_krylov_iterations: cap,
+        factor_precision,
+    })
 }
 
 fn porosity_field(spec: &PorositySpec, nodes: &[Vec2]) -> Result<Vec<f64>, InputError> {

@@ -1,13 +1,12 @@
 //! The FEM fluid solver: one implicit Euler step of the volume-averaged equations,
-//! Newton iterations on the coupled (u, p) system, sparse LU with the symbolic
-//! factorisation computed once per mesh.
+//! Newton iterations on the coupled (u, p) system, each correction solved through a
+//! sparse LU whose symbolic factorisation is computed once per mesh (`linear.rs`:
+//! a fresh LU per iteration, or GMRES on a reused one).
 
 use std::time::Instant;
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::sparse::SparseColMat;
-use faer::sparse::linalg::lu::{LuSymbolicParams, NumericLu, SymbolicLu, factorize_symbolic_lu};
-use faer::{Conj, MatMut, Par};
+use faer::Par;
+use faer::sparse::{SparseColMat, SparseColMatRef};
 use sablier_framework::{RunError, Vec2};
 use sablier_mesh::Mesh;
 
@@ -15,6 +14,8 @@ use crate::assembly::{Fields, Iterate, Previous, System, assemble};
 use crate::boundary::Conditions;
 use crate::element::P1Triangle;
 use crate::kernel::StepConstants;
+use crate::linear::LinearSolver;
+use crate::lu::{ColumnOrdering, SparseLu};
 use crate::pattern::Pattern;
 
 /// Newton refreshes τ from its iterate while the relative correction is above this,
@@ -57,8 +58,15 @@ pub struct StepReport {
     pub iterations: usize,
     /// Relative size of the last velocity correction.
     pub correction: f64,
+    /// Numeric LU factorisations (one per iteration without Jacobian reuse).
+    pub factorisations: usize,
+    /// GMRES iterations (preconditioner solves) over the step.
+    pub krylov_iterations: usize,
+    /// Largest ‖J δ + r‖ / ‖r‖ of the step's accepted GMRES solves (0: all direct).
+    pub linear_residual: f64,
     pub assembly_time: f64,
     pub factorisation_time: f64,
+    /// Triangular solves, GMRES included.
     pub solve_time: f64,
 }
 
@@ -92,12 +100,9 @@ pub struct FemSolver {
     pub fields: Fields,
     pattern: Pattern,
     pub lu_threads: LuThreads,
-    symbolic_lu: SymbolicLu<usize>,
-    /// Factors and workspace kept between factorisations: no allocation per Newton
+    /// LU, GMRES and their workspace, kept between solves: no allocation per Newton
     /// iteration.
-    numeric_lu: NumericLu<usize, f64>,
-    lu_scratch: MemBuffer,
-    lu_scratch_par: Par,
+    pub linear: LinearSolver,
     matrix: SparseColMat<usize, f64>,
     system: System,
     previous_velocity: Vec<Vec2>,
@@ -121,11 +126,13 @@ impl FemSolver {
             .map(|&t| P1Triangle::new(mesh.nodes(), t))
             .collect();
         let pattern = Pattern::new(mesh.nodes().len(), mesh.triangles());
-        let symbolic_lu =
-            factorize_symbolic_lu(pattern.symbolic.as_ref(), LuSymbolicParams::default())
-                .map_err(|e| format!("symbolic LU factorisation failed: {e:?}"))?;
-        let lu_scratch_par = LuThreads::default().par();
-        let lu_scratch = lu_scratch(&symbolic_lu, lu_scratch_par)?;
+        let coordinates = node_coordinates(&mesh);
+        let lu = SparseLu::new(
+            pattern.symbolic.as_ref(),
+            ColumnOrdering::default(),
+            &coordinates,
+        )?;
+        let linear = LinearSolver::new(lu, 3 * mesh.nodes().len());
         let matrix = SparseColMat::new(
             pattern.symbolic.clone(),
             vec![0.0; pattern.symbolic.row_idx().len()],
@@ -143,10 +150,7 @@ impl FemSolver {
             fields,
             pattern,
             lu_threads: LuThreads::default(),
-            symbolic_lu,
-            numeric_lu: NumericLu::new(),
-            lu_scratch,
-            lu_scratch_par,
+            linear,
             matrix,
             system,
             last: StepReport::default(),
@@ -186,35 +190,20 @@ impl FemSolver {
                 &mut self.system,
             );
             report.assembly_time += clock.elapsed().as_secs_f64();
-            let clock = Instant::now();
-            let par = self.lu_threads.par();
-            if par != self.lu_scratch_par {
-                self.lu_scratch = lu_scratch(&self.symbolic_lu, par).map_err(stage)?;
-                self.lu_scratch_par = par;
-            }
-            let lu = self
-                .symbolic_lu
-                .factorize_numeric_lu(
-                    &mut self.numeric_lu,
+            let linear = self
+                .linear
+                .solve(
                     self.matrix.as_ref(),
-                    par,
-                    MemStack::new(&mut self.lu_scratch),
-                    Default::default(),
+                    &self.system.residual,
+                    &mut self.correction,
+                    self.lu_threads.par(),
                 )
-                .map_err(|e| stage(format!("LU factorisation failed ({e:?}): singular system")))?;
-            report.factorisation_time += clock.elapsed().as_secs_f64();
-            let clock = Instant::now();
-            for (c, r) in self.correction.iter_mut().zip(&self.system.residual) {
-                *c = -r;
-            }
-            let n = self.correction.len();
-            lu.solve_in_place_with_conj(
-                Conj::No,
-                MatMut::from_column_major_slice_mut(&mut self.correction, n, 1),
-                par,
-                MemStack::new(&mut self.lu_scratch),
-            );
-            report.solve_time += clock.elapsed().as_secs_f64();
+                .map_err(stage)?;
+            report.factorisations += linear.factorisations;
+            report.krylov_iterations += linear.krylov_iterations;
+            report.linear_residual = report.linear_residual.max(linear.relative_residual);
+            report.factorisation_time += linear.factorisation_time;
+            report.solve_time += linear.solve_time;
             report.iterations = iteration;
             report.correction = self.apply_correction()?;
             if report.correction <= self.newton.tolerance {
@@ -263,6 +252,23 @@ impl FemSolver {
         Ok(relative(du, u).max(relative(dp, p)))
     }
 
+    /// Sets the LU's column ordering: a new symbolic analysis, no factors held.
+    pub fn set_column_ordering(&mut self, ordering: ColumnOrdering) -> Result<(), String> {
+        let coordinates = node_coordinates(&self.mesh);
+        self.linear.lu = SparseLu::new(self.pattern.symbolic.as_ref(), ordering, &coordinates)?;
+        Ok(())
+    }
+
+    /// The Jacobian of the last assembly (constrained rows replaced).
+    pub fn jacobian(&self) -> SparseColMatRef<'_, usize, f64> {
+        self.matrix.as_ref()
+    }
+
+    /// Node coordinates as the LU's nested dissection takes them.
+    pub fn node_coordinates(&self) -> Vec<[f64; 2]> {
+        node_coordinates(&self.mesh)
+    }
+
     /// Per tag, the outward flux ∫ u·n over its edges (m²/s per unit depth; exact for P1).
     pub fn boundary_fluxes(&self) -> Vec<f64> {
         let mut flux = vec![0.0; self.mesh.tags().len()];
@@ -287,13 +293,8 @@ impl FemSolver {
     }
 }
 
-/// Workspace for a numeric factorisation and a one-column solve with `par` (faer's
-/// requirement depends on the thread count).
-fn lu_scratch(symbolic: &SymbolicLu<usize>, par: Par) -> Result<MemBuffer, String> {
-    let req = symbolic
-        .factorize_numeric_lu_scratch::<f64>(par, Default::default())
-        .or(symbolic.solve_in_place_scratch::<f64>(1, par));
-    MemBuffer::try_new(req).map_err(|e| format!("LU workspace: {e}"))
+fn node_coordinates(mesh: &Mesh) -> Vec<[f64; 2]> {
+    mesh.nodes().iter().map(|p| [p.x, p.y]).collect()
 }
 
 fn stage(message: String) -> RunError {
