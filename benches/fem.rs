@@ -1,15 +1,22 @@
-//! The FEM fluid: time per Newton step on lid-driven cavities (Re = 100, dt = 0.1, one
-//! Newton step per time step) from about 1e3 to 2e5 nodes, each size with the sparse LU
-//! on faer's global parallelism (rayon) and on one thread, side by side.
+//! The FEM fluid: time per step on lid-driven cavities (Re = 100, dt = 0.1) from about
+//! 1e3 to 3e4 nodes (2e5 with `SABLIER_BENCH_FEM_MAX_NODES`), for each way of solving
+//! the Newton corrections side by side, and the LU's column orderings on the same
+//! Jacobians.
 //!
-//! Per size and LU setting: `SABLIER_BENCH_RUNS` repeats (default 3) on a fresh solver,
-//! each a warm-up step then `SABLIER_BENCH_STEPS` steps (default 5); the median over the
-//! steps, then over the repeats. Sizes above `SABLIER_BENCH_FEM_MAX_NODES` (default
-//! 35000) are skipped; above 35000 nodes one repeat of two steps.
+//! Settings: a fresh f64 LU per Newton iteration on faer's global parallelism (rayon)
+//! and on one thread (the direct path), and GMRES preconditioned by a reused LU with
+//! f64 and with f32 factors (`jacobian_reuse`, `lu_precision`). Per size and setting:
+//! `SABLIER_BENCH_RUNS` repeats (default 3) on a fresh solver, each a warm-up step then
+//! `SABLIER_BENCH_STEPS` steps (default 20; above 12 000 nodes one repeat of 8, above
+//! 35 000 one of 3), the settings taking turns within a repeat; per repeat the mean
+//! and the median over the steps (the mean carries the occasional refactorisation of
+//! the reuse path), then the median over the repeats. Steps are one Newton step each
+//! (`newton_iterations = 1`) and, up to 4 225 nodes, converged (at most 10, tolerance
+//! 1e-8).
 //!
-//! Writes `benches/results/fem.csv` and `fem.png` (ms per phase against nodes, with
-//! MigFlow 1.4's 146 ms per step at about 2300 nodes and the 15 ms aim).
-//! `SABLIER_BENCH_FEM_REPLOT=1` redraws `fem.png` from `fem.csv` without measuring.
+//! Writes `benches/results/fem.csv`, `fem_ordering.csv` and `fem.png` (mean ms per step
+//! against nodes, with MigFlow 1.4's 146 ms per step at about 2300 nodes and the 15 ms
+//! aim). `SABLIER_BENCH_FEM_REPLOT=1` redraws `fem.png` from `fem.csv`.
 
 mod common;
 
@@ -19,6 +26,8 @@ use std::time::Instant;
 use common::{PlotResult, Table, cell, median, text};
 use plotters::prelude::*;
 use sablier::framework::Vec2;
+use sablier_fem::linear::LinearSettings;
+use sablier_fem::lu::{ColumnOrdering, FactorPrecision, Par, SparseColMatRef, SparseLu};
 use sablier_fem::plugin::FemFluid;
 use sablier_fem::solver::LuThreads;
 
@@ -33,30 +42,70 @@ const AIM_MS: f64 = 15.0;
 /// Cells per side of the unit-square cavity: (n + 1)² nodes, 1e3 to 2e5, with
 /// 2304 nodes as MigFlow's size and 4225 as `cases/cavity.toml`.
 const CELLS: [usize; 8] = [31, 47, 54, 64, 99, 172, 315, 446];
+const MEDIUM_NODES: usize = 12_000;
 const LARGE_NODES: usize = 35_000;
+const CONVERGED_MAX_NODES: usize = 4_225;
+const ORDERING_MAX_NODES: usize = 10_000;
 
-/// Medians of one size and LU setting (s, except `ns_per_element`).
+/// One way of solving the Newton corrections.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Setting {
+    name: &'static str,
+    reuse: bool,
+    precision: FactorPrecision,
+    threads: LuThreads,
+}
+
+const SETTINGS: [Setting; 4] = [
+    Setting {
+        name: "direct-rayon",
+        reuse: false,
+        precision: FactorPrecision::Double,
+        threads: LuThreads::Global,
+    },
+    Setting {
+        name: "direct",
+        reuse: false,
+        precision: FactorPrecision::Double,
+        threads: LuThreads::Sequential,
+    },
+    Setting {
+        name: "reuse-f64",
+        reuse: true,
+        precision: FactorPrecision::Double,
+        threads: LuThreads::Sequential,
+    },
+    Setting {
+        name: "reuse-f32",
+        reuse: true,
+        precision: FactorPrecision::Single,
+        threads: LuThreads::Sequential,
+    },
+];
+
+/// Medians over the repeats of one size, Newton mode and setting (times in s).
+#[derive(Clone, Debug)]
 struct Measured {
     nodes: usize,
     triangles: usize,
-    threads: LuThreads,
+    newton: usize,
+    setting: String,
     repeats: usize,
     steps: usize,
+    /// Per step, means: Newton iterations, GMRES iterations, numeric LUs.
+    newton_iterations: f64,
+    krylov_iterations: f64,
+    factorisations: f64,
     assembly: f64,
     factorisation: f64,
     solve: f64,
-    step: f64,
-}
-
-impl Measured {
-    fn ns_per_element(&self) -> f64 {
-        self.assembly / self.triangles as f64 * 1e9
-    }
+    step_median: f64,
+    step_mean: f64,
 }
 
 fn main() {
     let repeats: usize = common::env_number("SABLIER_BENCH_RUNS", 3);
-    let steps: usize = common::env_number("SABLIER_BENCH_STEPS", 5);
+    let steps: usize = common::env_number("SABLIER_BENCH_STEPS", 20);
     let max_nodes: usize = common::env_number("SABLIER_BENCH_FEM_MAX_NODES", LARGE_NODES);
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     println!(
@@ -70,37 +119,59 @@ fn main() {
         return;
     }
     let mut measured = Vec::new();
+    let mut orderings = Table::new(&ORDERING_HEADER);
     for n in CELLS.into_iter().filter(|n| (n + 1) * (n + 1) <= max_nodes) {
-        let (repeats, steps) = match (n + 1) * (n + 1) > LARGE_NODES {
-            true => (1, 2),
-            false => (repeats, steps),
+        let nodes = (n + 1) * (n + 1);
+        let (repeats, steps) = match nodes {
+            _ if nodes > LARGE_NODES => (1, 3),
+            _ if nodes > MEDIUM_NODES => (1, 8),
+            _ => (repeats, steps),
         };
-        for threads in [LuThreads::Global, LuThreads::Sequential] {
-            let m = measure(n, threads, repeats, steps);
-            println!(
-                "{:>6} nodes {threads:?}: assembly {:.3} ms ({:.0} ns/element), LU {:.3} ms, solve {:.3} ms, step {:.3} ms",
-                m.nodes,
-                m.assembly * 1e3,
-                m.ns_per_element(),
-                m.factorisation * 1e3,
-                m.solve * 1e3,
-                m.step * 1e3
-            );
-            measured.push(m);
+        let newtons: &[usize] = match nodes <= CONVERGED_MAX_NODES {
+            true => &[1, 10],
+            false => &[1],
+        };
+        for &newton in newtons {
+            for m in measure(n, newton, repeats, steps) {
+                println!(
+                    "{:>6} nodes, newton {:>2}, {:>12}: step {:.2} ms mean ({:.2} median), {:.2} Newton, {:.2} GMRES, {:.2} LU per step; assembly {:.2} ms, LU {:.2} ms, solve {:.2} ms",
+                    m.nodes,
+                    m.newton,
+                    m.setting,
+                    m.step_mean * 1e3,
+                    m.step_median * 1e3,
+                    m.newton_iterations,
+                    m.krylov_iterations,
+                    m.factorisations,
+                    m.assembly * 1e3,
+                    m.factorisation * 1e3,
+                    m.solve * 1e3,
+                );
+                measured.push(m);
+            }
+        }
+        if nodes <= ORDERING_MAX_NODES {
+            compare_orderings(n, &mut orderings);
         }
     }
     let table = table(&measured);
     table.print();
+    orderings.print();
     let csv = table.write_csv(&results.join("fem.csv"));
+    orderings.write_csv(&results.join("fem_ordering.csv"));
     let png = results.join("fem.png");
     plot(&measured, &png).expect("fem.png is written");
-    println!("wrote {} and {}", csv.display(), png.display());
+    println!(
+        "wrote {}, fem_ordering.csv and {}",
+        csv.display(),
+        png.display()
+    );
 }
 
-/// The `[fluid]` table of a cavity with `n` × `n` cells, one Newton step per time step.
-fn cavity(n: usize) -> FemFluid {
+/// The `[fluid]` table of a cavity with `n` × `n` cells.
+fn cavity(n: usize, newton: usize) -> FemFluid {
     let text = format!(
-        "density = 1.0\nviscosity = 0.01\nnewton_iterations = 1\n\
+        "density = 1.0\nviscosity = 0.01\nnewton_iterations = {newton}\n\
          [mesh]\nkind = \"rectangle\"\nmin = [0.0, 0.0]\nmax = [1.0, 1.0]\ncells = [{n}, {n}]\n\
          [boundaries]\ntop = {{ kind = \"velocity\", value = [1.0, 0.0] }}\n\
          bottom = {{ kind = \"wall\" }}\nleft = {{ kind = \"wall\" }}\nright = {{ kind = \"wall\" }}\n"
@@ -109,54 +180,185 @@ fn cavity(n: usize) -> FemFluid {
     FemFluid::from_params(&table, Vec2::zeros(), Path::new(".")).expect("valid fluid")
 }
 
-fn measure(n: usize, threads: LuThreads, repeats: usize, steps: usize) -> Measured {
-    let mut per_repeat: Vec<[f64; 4]> = Vec::new();
+/// Per step: [Newton, GMRES, LUs, assembly, factorisation, solve, step].
+type StepRow = [f64; 7];
+
+/// Every setting at one size and Newton mode, the settings taking turns per repeat.
+fn measure(n: usize, newton: usize, repeats: usize, steps: usize) -> Vec<Measured> {
+    let mut per_repeat: Vec<Vec<[f64; 8]>> = vec![Vec::new(); SETTINGS.len()];
     let (mut nodes, mut triangles) = (0, 0);
     for _ in 0..repeats {
-        let mut fluid = cavity(n);
-        (nodes, triangles) = (
-            fluid.solver.mesh.nodes().len(),
-            fluid.solver.triangles.len(),
-        );
-        fluid.solver.lu_threads = threads;
-        fluid.solver.step(0.1).expect("the warm-up step");
-        let mut times: Vec<[f64; 4]> = Vec::new();
-        for _ in 0..steps {
-            let start = Instant::now();
-            let r = fluid.solver.step(0.1).expect("a step");
-            let step = common::seconds_since(start);
-            times.push([r.assembly_time, r.factorisation_time, r.solve_time, step]);
+        for (k, setting) in SETTINGS.iter().enumerate() {
+            let mut fluid = cavity(n, newton);
+            (nodes, triangles) = (
+                fluid.solver.mesh.nodes().len(),
+                fluid.solver.triangles.len(),
+            );
+            fluid.solver.lu_threads = setting.threads;
+            fluid.solver.linear.settings = LinearSettings {
+                jacobian_reuse: setting.reuse,
+                factor_precision: setting.precision,
+                ..LinearSettings::default()
+            };
+            fluid.solver.step(0.1).expect("the warm-up step");
+            let rows: Vec<StepRow> = (0..steps)
+                .map(|_| {
+                    let start = Instant::now();
+                    let r = fluid.solver.step(0.1).expect("a step");
+                    let step = common::seconds_since(start);
+                    [
+                        r.iterations as f64,
+                        r.krylov_iterations as f64,
+                        r.factorisations as f64,
+                        r.assembly_time,
+                        r.factorisation_time,
+                        r.solve_time,
+                        step,
+                    ]
+                })
+                .collect();
+            let column = |j: usize| rows.iter().map(|r| r[j]).collect::<Vec<_>>();
+            // Means per step, but the assembly's median and the step's median last.
+            let mut summary = [0.0; 8];
+            for (j, value) in summary.iter_mut().enumerate().take(7) {
+                *value = common::mean(&column(j));
+            }
+            summary[3] = median(&column(3));
+            summary[7] = median(&column(6));
+            per_repeat[k].push(summary);
         }
-        per_repeat.push(std::array::from_fn(|k| {
-            median(&times.iter().map(|t| t[k]).collect::<Vec<_>>())
-        }));
     }
-    let med = |k: usize| median(&per_repeat.iter().map(|t| t[k]).collect::<Vec<_>>());
-    Measured {
-        nodes,
-        triangles,
-        threads,
-        repeats,
-        steps,
-        assembly: med(0),
-        factorisation: med(1),
-        solve: med(2),
-        step: med(3),
+    SETTINGS
+        .iter()
+        .zip(&per_repeat)
+        .map(|(setting, repeats_of)| {
+            let med = |j: usize| median(&repeats_of.iter().map(|r| r[j]).collect::<Vec<_>>());
+            Measured {
+                nodes,
+                triangles,
+                newton,
+                setting: setting.name.into(),
+                repeats: repeats_of.len(),
+                steps,
+                newton_iterations: med(0),
+                krylov_iterations: med(1),
+                factorisations: med(2),
+                assembly: med(3),
+                factorisation: med(4),
+                solve: med(5),
+                step_mean: med(6),
+                step_median: med(7),
+            }
+        })
+        .collect()
+}
+
+const ORDERING_HEADER: [&str; 8] = [
+    "nodes",
+    "unknowns",
+    "ordering",
+    "lu_precision",
+    "symbolic_ms",
+    "factorisation_ms",
+    "solve_ms",
+    "relative_residual",
+];
+
+/// The numeric LU and a solve under each column ordering, on the Jacobian of the third
+/// step of a cavity (medians of 5 factorisations and 10 solves).
+fn compare_orderings(n: usize, table: &mut Table) {
+    let mut fluid = cavity(n, 1);
+    for _ in 0..3 {
+        fluid.solver.step(0.1).expect("a step");
+    }
+    let jacobian = fluid.solver.jacobian();
+    let coordinates = fluid.solver.node_coordinates();
+    let unknowns = jacobian.ncols();
+    let b: Vec<f64> = (0..unknowns).map(|i| (0.37 * i as f64).sin()).collect();
+    let variants = [
+        (ColumnOrdering::Colamd, FactorPrecision::Double),
+        (ColumnOrdering::Amd, FactorPrecision::Double),
+        (ColumnOrdering::NestedDissection, FactorPrecision::Double),
+        (ColumnOrdering::Colamd, FactorPrecision::Single),
+    ];
+    for (ordering, precision) in variants {
+        let start = Instant::now();
+        let mut lu =
+            SparseLu::new(jacobian.symbolic(), ordering, &coordinates).expect("a symbolic LU");
+        let symbolic = common::seconds_since(start);
+        let factorisation = median(
+            &(0..5)
+                .map(|_| {
+                    let start = Instant::now();
+                    lu.factorise(jacobian, precision, Par::Seq)
+                        .expect("a factorisation");
+                    common::seconds_since(start)
+                })
+                .collect::<Vec<_>>(),
+        );
+        let mut x = b.clone();
+        let solve = median(
+            &(0..10)
+                .map(|_| {
+                    x.copy_from_slice(&b);
+                    let start = Instant::now();
+                    lu.solve_in_place(&mut x, Par::Seq);
+                    common::seconds_since(start)
+                })
+                .collect::<Vec<_>>(),
+        );
+        let residual = relative_residual(jacobian, &x, &b);
+        println!(
+            "{:>6} nodes, {ordering:?} {precision:?}: symbolic {:.2} ms, LU {:.2} ms, solve {:.3} ms, residual {residual:.1e}",
+            (n + 1) * (n + 1),
+            symbolic * 1e3,
+            factorisation * 1e3,
+            solve * 1e3
+        );
+        table.push(vec![
+            text((n + 1) * (n + 1)),
+            text(unknowns),
+            format!("{ordering:?}").to_lowercase(),
+            format!("{precision:?}").to_lowercase(),
+            cell(symbolic * 1e3, 4),
+            cell(factorisation * 1e3, 4),
+            cell(solve * 1e3, 4),
+            format!("{residual:.2e}"),
+        ]);
     }
 }
 
-const HEADER: [&str; 14] = [
+/// ‖A x − b‖ / ‖b‖.
+fn relative_residual(a: SparseColMatRef<'_, usize, f64>, x: &[f64], b: &[f64]) -> f64 {
+    let mut r: Vec<f64> = b.iter().map(|v| -v).collect();
+    let (col_ptr, row_idx) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+    for (j, &xj) in x.iter().enumerate() {
+        for k in col_ptr[j]..col_ptr[j + 1] {
+            r[row_idx[k]] += a.val()[k] * xj;
+        }
+    }
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    norm(&r) / norm(b)
+}
+
+const HEADER: [&str; 20] = [
     "nodes",
     "triangles",
     "unknowns",
-    "lu_threads",
+    "newton_iterations_max",
+    "setting",
     "repeats",
     "steps",
+    "newton_per_step",
+    "krylov_per_step",
+    "factorisations_per_step",
     "assembly_ms",
     "assembly_ns_per_element",
     "factorisation_ms",
     "solve_ms",
-    "step_ms",
+    "step_median_ms",
+    "step_mean_ms",
+    "ratio_to_direct",
     "migflow_pardiso_ms",
     "migflow_scipy_ms",
     "aim_ms",
@@ -165,18 +367,28 @@ const HEADER: [&str; 14] = [
 fn table(measured: &[Measured]) -> Table {
     let mut table = Table::new(&HEADER);
     for m in measured {
+        let direct = measured
+            .iter()
+            .find(|d| d.nodes == m.nodes && d.newton == m.newton && d.setting == "direct")
+            .map_or(f64::NAN, |d| d.step_mean);
         table.push(vec![
             text(m.nodes),
             text(m.triangles),
             text(3 * m.nodes),
-            format!("{:?}", m.threads).to_lowercase(),
+            text(m.newton),
+            m.setting.clone(),
             text(m.repeats),
             text(m.steps),
+            cell(m.newton_iterations, 3),
+            cell(m.krylov_iterations, 3),
+            cell(m.factorisations, 3),
             cell(m.assembly * 1e3, 4),
-            cell(m.ns_per_element(), 4),
+            cell(m.assembly / m.triangles as f64 * 1e9, 4),
             cell(m.factorisation * 1e3, 4),
             cell(m.solve * 1e3, 4),
-            cell(m.step * 1e3, 4),
+            cell(m.step_median * 1e3, 4),
+            cell(m.step_mean * 1e3, 4),
+            cell(m.step_mean / direct, 3),
             text(MIGFLOW_PARDISO_MS),
             text(MIGFLOW_SCIPY_MS),
             text(AIM_MS),
@@ -190,30 +402,44 @@ fn read_csv(path: &Path) -> Vec<Measured> {
     let series = common::Series::read(path);
     let number = |name: &str| series.numbers(name);
     let ms = |name: &str| number(name).iter().map(|v| v * 1e-3).collect::<Vec<_>>();
-    let (nodes, triangles) = (number("nodes"), number("triangles"));
-    let (repeats, steps) = (number("repeats"), number("steps"));
-    let (assembly, factorisation) = (ms("assembly_ms"), ms("factorisation_ms"));
-    let (solve, step) = (ms("solve_ms"), ms("step_ms"));
-    let threads = series.texts("lu_threads");
+    let setting = series.texts("setting");
+    let columns = [
+        number("nodes"),
+        number("triangles"),
+        number("newton_iterations_max"),
+        number("repeats"),
+        number("steps"),
+        number("newton_per_step"),
+        number("krylov_per_step"),
+        number("factorisations_per_step"),
+        ms("assembly_ms"),
+        ms("factorisation_ms"),
+        ms("solve_ms"),
+        ms("step_median_ms"),
+        ms("step_mean_ms"),
+    ];
     (0..series.rows.len())
-        .map(|k| Measured {
-            nodes: nodes[k] as usize,
-            triangles: triangles[k] as usize,
-            threads: match threads[k].as_str() {
-                "global" => LuThreads::Global,
-                _ => LuThreads::Sequential,
-            },
-            repeats: repeats[k] as usize,
-            steps: steps[k] as usize,
-            assembly: assembly[k],
-            factorisation: factorisation[k],
-            solve: solve[k],
-            step: step[k],
+        .map(|k| {
+            let c = |j: usize| columns[j][k];
+            Measured {
+                nodes: c(0) as usize,
+                triangles: c(1) as usize,
+                newton: c(2) as usize,
+                setting: setting[k].clone(),
+                repeats: c(3) as usize,
+                steps: c(4) as usize,
+                newton_iterations: c(5),
+                krylov_iterations: c(6),
+                factorisations: c(7),
+                assembly: c(8),
+                factorisation: c(9),
+                solve: c(10),
+                step_median: c(11),
+                step_mean: c(12),
+            }
         })
         .collect()
 }
-
-type Phase = (&'static str, fn(&Measured) -> f64, RGBColor);
 
 fn plot(measured: &[Measured], path: &Path) -> PlotResult {
     common::register_font();
@@ -222,17 +448,17 @@ fn plot(measured: &[Measured], path: &Path) -> PlotResult {
     let nodes_max = measured.iter().map(|m| m.nodes as f64).fold(1e4, f64::max) * 1.5;
     let ms_max = measured
         .iter()
-        .map(|m| m.step * 1e3)
+        .map(|m| m.step_mean * 1e3)
         .fold(MIGFLOW_SCIPY_MS, f64::max)
         * 2.0;
     let ms_min = measured
         .iter()
-        .map(|m| m.solve.min(m.assembly) * 1e3)
+        .map(|m| m.assembly * 1e3)
         .fold(AIM_MS, f64::min)
         * 0.5;
     let mut chart = ChartBuilder::on(&root)
         .caption(
-            "FEM cavity (Re 100): time per Newton step",
+            "FEM cavity (Re 100): mean time per step, one Newton step each",
             ("sans-serif", 24),
         )
         .margin(15)
@@ -247,39 +473,38 @@ fn plot(measured: &[Measured], path: &Path) -> PlotResult {
         .x_desc("nodes (unknowns = 3 × nodes)")
         .y_desc("ms")
         .draw()?;
-    let phases: [Phase; 4] = [
-        ("assembly", |m| m.assembly, BLUE),
-        ("numeric LU", |m| m.factorisation, RED),
-        ("solve", |m| m.solve, GREEN),
-        ("full step", |m| m.step, BLACK),
-    ];
-    for threads in [LuThreads::Global, LuThreads::Sequential] {
-        let rows: Vec<&Measured> = measured.iter().filter(|m| m.threads == threads).collect();
-        let dashed = threads == LuThreads::Sequential;
-        for (name, value, colour) in phases {
-            if dashed && (name == "assembly") {
-                continue;
-            }
-            let points: Vec<(f64, f64)> = rows
-                .iter()
-                .map(|m| (m.nodes as f64, value(m) * 1e3))
-                .collect();
-            let label = match threads {
-                LuThreads::Global => format!("{name} (LU on rayon)"),
-                LuThreads::Sequential => format!("{name} (LU on 1 thread)"),
-            };
-            let style = colour.stroke_width(if dashed { 1 } else { 2 });
-            chart
-                .draw_series(LineSeries::new(points.clone(), style))?
-                .label(label)
-                .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
-            let marker = move |p: (f64, f64)| match dashed {
-                true => Cross::new(p, 4, colour).into_dyn(),
-                false => Circle::new(p, 3, colour.filled()).into_dyn(),
-            };
-            chart.draw_series(points.into_iter().map(marker))?;
-        }
+    let one_newton = |name: &str| -> Vec<&Measured> {
+        measured
+            .iter()
+            .filter(|m| m.newton == 1 && m.setting == name)
+            .collect()
+    };
+    let colours = [MAGENTA, RED, BLUE, BLACK];
+    for (setting, colour) in SETTINGS.iter().zip(colours) {
+        let points: Vec<(f64, f64)> = one_newton(setting.name)
+            .iter()
+            .map(|m| (m.nodes as f64, m.step_mean * 1e3))
+            .collect();
+        let style = colour.stroke_width(2);
+        chart
+            .draw_series(LineSeries::new(points.clone(), style))?
+            .label(format!("full step, {}", setting.name))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], style));
+        chart.draw_series(
+            points
+                .into_iter()
+                .map(|p| Circle::new(p, 3, colour.filled())),
+        )?;
     }
+    let assembly: Vec<(f64, f64)> = one_newton("reuse-f32")
+        .iter()
+        .map(|m| (m.nodes as f64, m.assembly * 1e3))
+        .collect();
+    let green = GREEN.stroke_width(1);
+    chart
+        .draw_series(LineSeries::new(assembly, green))?
+        .label("assembly")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], green));
     draw_references(&mut chart, nodes_max)?;
     common::draw_legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     root.present()?;
@@ -307,26 +532,16 @@ type LogChart<'a> = ChartContext<
 
 /// MigFlow's two points at its mesh size, and the aim as a horizontal line.
 fn draw_references(chart: &mut LogChart<'_>, nodes_max: f64) -> PlotResult {
-    let magenta = RGBColor(200, 0, 200);
+    let purple = RGBColor(120, 0, 160);
     for (ms, name) in [
         (MIGFLOW_PARDISO_MS, "MigFlow 1.4, PARDISO (146 ms)"),
         (MIGFLOW_SCIPY_MS, "MigFlow 1.4, scipy (1453 ms)"),
     ] {
         chart
-            .draw_series([TriangleMarker::new(
-                (MIGFLOW_NODES, ms),
-                8,
-                magenta.filled(),
-            )])?
+            .draw_series([TriangleMarker::new((MIGFLOW_NODES, ms), 8, purple.filled())])?
             .label(name)
-            .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, magenta.filled()));
+            .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, purple.filled()));
     }
-    chart.draw_series(DashedLineSeries::new(
-        [(500.0, MIGFLOW_PARDISO_MS), (nodes_max, MIGFLOW_PARDISO_MS)],
-        6,
-        4,
-        magenta.stroke_width(1),
-    ))?;
     chart
         .draw_series(DashedLineSeries::new(
             [(500.0, AIM_MS), (nodes_max, AIM_MS)],

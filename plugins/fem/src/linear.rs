@@ -66,12 +66,6 @@ impl LinearSolver {
         }
     }
 
-    /// The LU must be recomputed before the next solve (the pattern's values changed
-    /// in a way the caller knows GMRES would not absorb).
-    pub fn invalidate(&mut self) {
-        self.lu.invalidate();
-    }
-
     /// δ = −J⁻¹ r: GMRES on the LU held if reuse is on, else (or if GMRES fails) a
     /// new LU of J, then a direct solve (f64 factors) or GMRES on it (f32 factors,
     /// with an f64 LU as the last resort).

@@ -128,7 +128,11 @@ impl SparseLu {
             &transpose_row_idx,
         );
         let (col_perm_fwd, col_perm_inv) = order(pattern, ordering, coordinates)?;
-        let (col_perm_fwd, col_perm_inv) = postordered(pattern, col_perm_fwd, &col_perm_inv);
+        // COLAMD postorders its own result (and is then exactly faer's default path).
+        let (col_perm_fwd, col_perm_inv) = match ordering {
+            ColumnOrdering::Colamd => (col_perm_fwd, col_perm_inv),
+            _ => postordered(pattern, col_perm_fwd, &col_perm_inv),
+        };
         let symbolic = symbolic_supernodal(pattern, at, &col_perm_fwd, &col_perm_inv)?;
         let req = StackReq::any_of(&[
             factorize_supernodal_numeric_lu_scratch::<usize, f64>(&symbolic, Default::default()),
@@ -210,11 +214,6 @@ impl SparseLu {
     /// The precision of the factors held, if any.
     pub fn factorised(&self) -> Option<FactorPrecision> {
         self.factorised
-    }
-
-    /// Forgets the factors: the next solve needs a factorisation.
-    pub fn invalidate(&mut self) {
-        self.factorised = None;
     }
 
     /// x ← (LU)⁻¹ x.

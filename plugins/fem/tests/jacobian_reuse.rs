@@ -164,3 +164,22 @@ fn bad_linear_solve_keys_are_refused_by_name() {
         );
     }
 }
+
+/// With a cap of one GMRES iteration, f32 factors never reach 1e-10 (one iteration on
+/// a fresh f32 LU leaves about the f32 round-off times the condition number): every
+/// solve then falls back on f64 factors, and the fields still are the direct ones.
+#[test]
+fn single_precision_falls_back_on_double_factors() {
+    let mut reference = direct();
+    let mut fallback = cavity(&[("max_krylov_iterations", 1.into())]);
+    for _ in 0..4 {
+        reference.solver.step(0.1).expect("a step");
+        let report = fallback.solver.step(0.1).expect("a step");
+        // The stale f64 LU (one GMRES iteration), or nothing before the first step,
+        // then a fresh f32 LU (one iteration), then a fresh f64 LU.
+        assert!(report.factorisations == 2, "{report:?}");
+        assert!(report.krylov_iterations <= 2, "{report:?}");
+    }
+    let gap = difference(&fallback, &reference);
+    assert!(gap < 1e-12, "fallback differs from direct by {gap:.2e}");
+}
