@@ -1,7 +1,7 @@
 //! The Newton step's linear solve J δ = −r: a fresh LU of J each time, or GMRES
 //! preconditioned by the LU of an earlier Jacobian, refactorised when GMRES does not
 //! reach its tolerance within its cap (the lagged preconditioner of PETSc's
-//! `-snes_lag_preconditioner`; Knoll & Keyes 2004, J. Comput. Phys. 193, §3.2).
+//! `-snes_lag_preconditioner`; Knoll & Keyes 2004, J. Comput. Phys. 193, 357).
 
 use faer::Par;
 use faer::sparse::SparseColMatRef;
