@@ -3,8 +3,9 @@
 //! to choose (faer's `factorize_symbolic_lu` hard-wires COLAMD).
 //!
 //! The symbolic analysis (ordering, column elimination tree, supernodes) is done once
-//! per pattern; factors, the transposed values and the workspace are kept between
-//! factorisations, so a numeric factorisation or a solve allocates nothing.
+//! per pattern; the factors' storage, the transposed values and the workspace are kept
+//! between factorisations (faer grows the factors only where pivoting changes the
+//! fill), and a solve allocates nothing.
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::perm::PermRef;
@@ -36,10 +37,9 @@ pub enum ColumnOrdering {
 }
 
 /// Arithmetic of the LU factors.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FactorPrecision {
-    /// f64 factors. Default.
-    #[default]
+    /// f64 factors.
     Double,
     /// f32 factors of the f64 matrix: half the memory traffic in the factorisation and
     /// the solves, enough as a preconditioner (Carson & Higham 2018, SIAM J. Sci.
