@@ -182,12 +182,15 @@ pub fn element_system(
                 };
             rho * (delta * n[b] / dt + d_convection) + d_drag
         };
+        // d_strong[b][k] = (d strong_0, d strong_1) / d u_{b,k}, shared by every test node a.
+        let d_strong: [[[f64; 2]; 2]; 3] = std::array::from_fn(|b| {
+            std::array::from_fn(|k| [d_strong(b, 0, k), d_strong(b, 1, k)])
+        });
         for a in 0..3 {
             for b in 0..3 {
                 let gg = g[a].dot(&g[b]);
                 for k in 0..2 {
-                    let d0 = d_strong(b, 0, k);
-                    let d1 = d_strong(b, 1, k);
+                    let [d0, d1] = d_strong[b][k];
                     for (i, d) in [(0, d0), (1, d1)] {
                         let delta = if i == k { 1.0 } else { 0.0 };
                         jacobian[3 * a + i][3 * b + k] += weight

@@ -7,6 +7,8 @@
 //! same input.
 
 use faer::sparse::SparseColMatRef;
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
+use faer::{Accum, MatMut, MatRef, Par};
 
 /// How a solve ended.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -178,15 +180,17 @@ impl Gmres {
     }
 }
 
-/// y = A x, column by column.
+/// y = A x (faer's sequential product: the same order of operations every call).
 fn multiply(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
-    y.fill(0.0);
-    let (col_ptr, row_idx, values) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-    for (j, &xj) in x.iter().enumerate() {
-        for k in col_ptr[j]..col_ptr[j + 1] {
-            y[row_idx[k]] += values[k] * xj;
-        }
-    }
+    let n = x.len();
+    sparse_dense_matmul(
+        MatMut::from_column_major_slice_mut(y, a.nrows(), 1),
+        Accum::Replace,
+        a,
+        MatRef::from_column_major_slice(x, n, 1),
+        1.0,
+        Par::Seq,
+    );
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
