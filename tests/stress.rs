@@ -359,6 +359,47 @@ fn stack_of_a_hundred_carries_its_weight() {
     }
 }
 
+/// The same stack with NSCD's active-set polish after every converged solve: the
+/// floor carries N m g to round-off at every output and the column is at rest, where
+/// Gauss–Seidel alone lets it breathe within its tolerance (floor force within 4 %,
+/// kinetic energy up to 1e-3 J).
+#[test]
+fn stack_of_a_hundred_polished_is_exact() {
+    let model = &MODELS[0];
+    assert_eq!(model.name, "nscd");
+    let overrides = [model.overrides[0], "contact.nscd.polish=always"];
+    let path = case("stress/stack_100.toml");
+    let (summary, series, _, sim) =
+        run_keeping_state(&path, &overrides, "stress_nscd_polished_stack_100");
+    let delta = (model.allowance)(&summary, &sim);
+    let run = Outcome {
+        summary,
+        series,
+        sim,
+        delta,
+    };
+    let expect = Expect {
+        layers: 100.0,
+        rest_from: Some(0.0),
+        bounds: [-0.00505, 0.0, 0.00505, 2.0],
+    };
+    check_common("polished stack of 100", &run, &expect);
+    let weight = total_mass(&run.sim) * 9.81;
+    let times = run.series.numbers("t");
+    let floor = run.series.numbers("wall.floor.fy");
+    let energy = run.series.numbers("kinetic_energy");
+    for ((t, fy), ke) in times.iter().zip(&floor).zip(&energy) {
+        if *t < 0.1 {
+            continue;
+        }
+        assert!(
+            (fy + weight).abs() < 1e-9 * weight,
+            "t = {t}: floor force {fy} against {weight}"
+        );
+        assert!(*ke < 1e-20, "t = {t}: kinetic energy {ke:.3e} J");
+    }
+}
+
 #[test]
 fn step_adapts_when_dt_max_is_one_second() {
     for model in MODELS {

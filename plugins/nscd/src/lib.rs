@@ -3,6 +3,7 @@
 
 mod contacts;
 mod params;
+mod polish;
 mod solver;
 mod warm;
 
@@ -10,7 +11,7 @@ use sablier_framework::config::plugin_params;
 use sablier_framework::registry::ContactSetup;
 use sablier_framework::{ContactSolver, InputError, Registry};
 
-pub use params::{Convergence, DEFAULT_TOLERANCE_FRACTION, NscdParams, NscdSettings};
+pub use params::{Convergence, DEFAULT_TOLERANCE_FRACTION, NscdParams, NscdSettings, Polish};
 pub use solver::Nscd;
 
 /// Builds the solver from its `[contact]` section.
@@ -37,12 +38,20 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
             format!("must be in (0, 1], got {}", params.relaxation),
         ));
     }
+    if params.polish_interval == 0 {
+        return Err(InputError::at(
+            format!("{}.polish_interval", setup.section),
+            "must be at least 1 sweep",
+        ));
+    }
     Ok(Box::new(Nscd::new(NscdSettings {
         tolerance,
         max_iterations: params.max_iterations,
         relaxation: params.relaxation,
         warm_start: params.warm_start,
         convergence: params.convergence,
+        polish: params.polish,
+        polish_interval: params.polish_interval,
     })))
 }
 

@@ -25,6 +25,33 @@ pub struct NscdParams {
     /// When a solve has converged. Default: `verified`.
     #[serde(default)]
     pub convergence: Convergence,
+    /// When Gauss–Seidel's impulses are handed to the exact active-set solve.
+    /// Default: `off`.
+    #[serde(default)]
+    pub polish: Polish,
+    /// Sweeps between two active-set solves of a step that has not converged.
+    /// Default: 50.
+    #[serde(default = "default_polish_interval")]
+    pub polish_interval: u32,
+}
+
+/// When the active-set solve (`polish.rs`) is tried.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Polish {
+    /// Never: Gauss–Seidel alone (the seed's algorithm).
+    #[default]
+    Off,
+    /// Every `polish_interval` sweeps of a step that has not converged; accepted when
+    /// the verified residual is below the tolerance.
+    Stalled,
+    /// As `stalled`, and also once Gauss–Seidel has converged, so that every step whose
+    /// active set Gauss–Seidel found is solved to round-off.
+    Always,
+}
+
+fn default_polish_interval() -> u32 {
+    50
 }
 
 /// When the worklist stops.
@@ -56,6 +83,8 @@ pub struct NscdSettings {
     pub relaxation: f64,
     pub warm_start: bool,
     pub convergence: Convergence,
+    pub polish: Polish,
+    pub polish_interval: u32,
 }
 
 /// Default tolerance as a fraction of the smallest radius.

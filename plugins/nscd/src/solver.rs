@@ -22,13 +22,30 @@ use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
 use crate::contacts::{Contact, ContactSet, SolverBody, WALL_FLAG, load_bodies, store_bodies};
-use crate::params::{Convergence, NscdSettings};
+use crate::params::{Convergence, NscdSettings, Polish};
+use crate::polish::ActiveSetSolve;
 use crate::warm::WarmStart;
+
+/// The longest wait between polishes, in polish intervals.
+const MAX_POLISH_BACKOFF: u32 = 16;
 
 pub struct Nscd {
     settings: NscdSettings,
     set: ContactSet,
     bodies: Vec<SolverBody>,
+    /// The bodies' velocities before any impulse of this step.
+    free_bodies: Vec<SolverBody>,
+    active_set: ActiveSetSolve,
+    /// Sweeps between polishes: the interval, doubled by each failed polish up to
+    /// `MAX_POLISH_BACKOFF` intervals, reset by a success, across steps. Where the
+    /// active set keeps changing (a flowing bed) failed polishes stay a small share of
+    /// the sweeps; where it settles they come back at once.
+    polish_wait: u32,
+    /// Solves whose result is the polish's (accepted by the verification).
+    polished_solves: u64,
+    /// `always`: converged steps left before the next polish of a converged solve,
+    /// backed off in the same way.
+    steps_to_polish: u32,
     /// Solver clock (advanced at every update) when each body last received a
     /// correction above the tolerance.
     body_stamp: Vec<u64>,
@@ -41,7 +58,7 @@ pub struct Nscd {
 
 /// Applies the impulse change (Δp_n, Δp_t) of `c` to its two bodies.
 #[inline(always)]
-fn apply(bodies: &mut [SolverBody], c: &Contact, dpn: f64, dpt: f64) {
+pub(crate) fn apply(bodies: &mut [SolverBody], c: &Contact, dpn: f64, dpt: f64) {
     let impulse = dpn * c.normal + dpt * perp(c.normal);
     let (i, j) = (c.i as usize, c.j as usize);
     let bi = &mut bodies[i];
@@ -50,6 +67,18 @@ fn apply(bodies: &mut [SolverBody], c: &Contact, dpn: f64, dpt: f64) {
     let bj = &mut bodies[j];
     bj.velocity += bj.inv_mass * impulse;
     bj.omega -= bj.radius_inv_inertia * dpt;
+}
+
+/// The relative velocity (u_n, u_t) of `c`'s contact point, the wall's surface
+/// velocity included.
+#[inline(always)]
+pub(crate) fn contact_velocity(bodies: &[SolverBody], c: &Contact) -> (f64, f64) {
+    let (bi, bj) = (&bodies[c.i as usize], &bodies[c.j as usize]);
+    let relative = bj.velocity - bi.velocity;
+    let u_n = relative.dot(&c.normal);
+    let u_t =
+        relative.dot(&perp(c.normal)) - bi.omega * bi.radius - bj.omega * bj.radius + c.bias_t;
+    (u_n, u_t)
 }
 
 /// The local solution of `c` given the current body velocities: the impulse changes
@@ -61,16 +90,12 @@ fn local_solve(
     relaxation: f64,
     frictionless: bool,
 ) -> (f64, f64) {
-    let (bi, bj) = (&bodies[c.i as usize], &bodies[c.j as usize]);
-    let relative = bj.velocity - bi.velocity;
-    let u_n = relative.dot(&c.normal);
+    let (u_n, u_t) = contact_velocity(bodies, c);
     let pn = (c.normal_impulse - (u_n - c.bias_n) * c.inv_wnn).max(0.0);
     let dpn = pn - c.normal_impulse;
     if frictionless {
         return (dpn, 0.0);
     }
-    let u_t =
-        relative.dot(&perp(c.normal)) - bi.omega * bi.radius - bj.omega * bj.radius + c.bias_t;
     let pt_old = c.tangent_impulse;
     let bound = c.mu * pn;
     let projected = (pt_old - u_t * c.inv_wtt).clamp(-bound, bound);
@@ -100,6 +125,11 @@ impl Nscd {
             settings,
             set: ContactSet::default(),
             bodies: Vec::new(),
+            free_bodies: Vec::new(),
+            active_set: ActiveSetSolve::default(),
+            polish_wait: settings.polish_interval,
+            steps_to_polish: 0,
+            polished_solves: 0,
             body_stamp: Vec::new(),
             contact_stamp: Vec::new(),
             last_correction: Vec::new(),
@@ -121,6 +151,8 @@ impl Nscd {
         self.contact_stamp.resize(count, 0);
         let mut clock = 1u64;
         let mut updates = 0u64;
+        let mut next_polish = self.polish_wait;
+        self.steps_to_polish = self.steps_to_polish.saturating_sub(1);
         for sweep in 0..self.settings.max_iterations {
             let mut any = false;
             for step in 0..count {
@@ -150,11 +182,70 @@ impl Nscd {
                 }
             }
             let local = self.settings.convergence == Convergence::Local;
-            if !any && (local || self.verify(frictionless)) {
+            let due = sweep + 1 == next_polish;
+            let polish = match self.settings.polish {
+                Polish::Off => false,
+                Polish::Stalled => any && due,
+                Polish::Always => (!any && self.steps_to_polish == 0) || (any && due),
+            };
+            if polish {
+                let solved = self.polish(frictionless);
+                self.record_polish(solved);
+                if solved || (!any && (local || self.verify(frictionless))) {
+                    return (sweep + 1, updates, true);
+                }
+                if due {
+                    next_polish = next_polish.saturating_add(self.polish_wait);
+                }
+                // Whatever the bodies now hold, every contact is solved again from it.
+                clock += 1;
+                for (k, stamp) in self.body_stamp.iter_mut().enumerate() {
+                    *stamp = if k == static_body { 0 } else { clock };
+                }
+            } else if !any && (local || self.verify(frictionless)) {
                 return (sweep + 1, updates, true);
             }
         }
         (self.settings.max_iterations, updates, false)
+    }
+
+    /// Solves so far whose impulses are the active-set solve's.
+    pub fn polished_solves(&self) -> u64 {
+        self.polished_solves
+    }
+
+    fn record_polish(&mut self, solved: bool) {
+        self.polished_solves += solved as u64;
+        let interval = self.settings.polish_interval;
+        self.polish_wait = if solved {
+            interval
+        } else {
+            self.polish_wait
+                .saturating_mul(2)
+                .min(interval.saturating_mul(MAX_POLISH_BACKOFF))
+        };
+        self.steps_to_polish = if solved {
+            0
+        } else {
+            self.polish_wait / interval
+        };
+    }
+
+    /// Hands the current impulses to the active-set solve; true if it solved the step.
+    fn polish(&mut self, frictionless: bool) -> bool {
+        let candidate = self.active_set.solve(
+            &mut self.set.contacts,
+            &mut self.bodies,
+            &self.free_bodies,
+            self.settings.tolerance,
+            frictionless,
+        );
+        if candidate && !self.verify(frictionless) {
+            self.active_set
+                .restore(&mut self.set.contacts, &mut self.bodies, &self.free_bodies);
+            return false;
+        }
+        candidate
     }
 
     /// Evaluates every contact's local correction at the final velocities (without
@@ -201,6 +292,7 @@ impl ContactSolver for Nscd {
         report.reset(grains.len(), problem.walls.len());
         report.tolerance = self.settings.tolerance;
         load_bodies(grains, &mut self.bodies);
+        self.free_bodies.clone_from(&self.bodies);
         self.set.detect(
             grains,
             problem.walls,

@@ -4,7 +4,7 @@ use sablier_framework::model::{
     GrainSpec, Grains, InertiaModel, Materials, Wall, WallMotion, WallShape,
 };
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver, Vec2};
-use sablier_nscd::{Convergence, Nscd, NscdSettings};
+use sablier_nscd::{Convergence, Nscd, NscdSettings, Polish};
 
 /// A grain of density 1000 and material "grain".
 fn grain(position: Vec2, radius: f64, velocity: Vec2) -> GrainSpec {
@@ -36,6 +36,8 @@ fn solve(grains: &mut Grains, walls: &[Wall], materials: &Materials) -> ContactR
         relaxation: 1.0,
         warm_start: false,
         convergence: Convergence::Verified,
+        polish: Polish::Off,
+        polish_interval: 50,
     });
     let mut report = ContactReport::default();
     let problem = ContactProblem {
