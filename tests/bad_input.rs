@@ -207,6 +207,21 @@ fn unknown_key_in_plugin_section() {
     );
 }
 
+/// The polish's keys: an unknown mode is refused with the modes listed, a zero interval
+/// with its key and line.
+#[test]
+fn bad_polish_settings() {
+    for (label, line, expected) in [
+        ("bad_polish_mode", "polish = \"sometimes\"", "always"),
+        ("bad_polish_interval", "polish_interval = 0", "at least 1"),
+    ] {
+        let key = format!("contact.nscd.{}", line.split(' ').next().unwrap());
+        let table = format!("solver = \"nscd\"\n[contact.nscd]\n{line}\n");
+        let message = refused_variant(label, ("solver = \"nscd\"\n", 0, &table), line, &key);
+        assert!(message.contains(expected), "{label}: {message}");
+    }
+}
+
 /// A solver's parameter written directly under `[contact]` is refused with a pointer to
 /// the solver's own table, so that switching `contact.solver` never leaves it unread.
 #[test]
