@@ -112,11 +112,16 @@ struct Outcome {
 }
 
 fn run_scene(file: &str, model: &Model, overrides: &[&str]) -> Outcome {
+    let label = format!("stress_{}_{}", model.name, file.trim_end_matches(".toml"));
+    run_scene_as(&label, file, model, overrides)
+}
+
+/// `run_scene` into the output folder `label`, for a second run of one scene.
+fn run_scene_as(label: &str, file: &str, model: &Model, overrides: &[&str]) -> Outcome {
     let mut all: Vec<&str> = model.overrides.to_vec();
     all.extend_from_slice(overrides);
-    let label = format!("stress_{}_{}", model.name, file.trim_end_matches(".toml"));
     let path = case(&format!("stress/{file}"));
-    let (summary, series, _, sim) = run_keeping_state(&path, &all, &label);
+    let (summary, series, _, sim) = run_keeping_state(&path, &all, label);
     let delta = (model.allowance)(&summary, &sim);
     Outcome {
         summary,
@@ -367,17 +372,12 @@ fn stack_of_a_hundred_carries_its_weight() {
 fn stack_of_a_hundred_polished_is_exact() {
     let model = &MODELS[0];
     assert_eq!(model.name, "nscd");
-    let overrides = [model.overrides[0], "contact.nscd.polish=always"];
-    let path = case("stress/stack_100.toml");
-    let (summary, series, _, sim) =
-        run_keeping_state(&path, &overrides, "stress_nscd_polished_stack_100");
-    let delta = (model.allowance)(&summary, &sim);
-    let run = Outcome {
-        summary,
-        series,
-        sim,
-        delta,
-    };
+    let run = run_scene_as(
+        "stress_nscd_polished_stack_100",
+        "stack_100.toml",
+        model,
+        &["contact.nscd.polish=always"],
+    );
     let expect = Expect {
         layers: 100.0,
         rest_from: Some(0.0),

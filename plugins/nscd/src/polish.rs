@@ -22,7 +22,7 @@ use faer::{Conj, MatMut, Par};
 use sablier_framework::model::perp;
 
 use crate::contacts::{Contact, SolverBody};
-use crate::solver::{apply, contact_velocity};
+use crate::solver::{apply_impulses, contact_velocity};
 
 /// Relative diagonal shift ε that makes a hyperstatic system solvable. The system is
 /// solved for the change Δp from the current impulses, (W + ε D) Δp = b − W p0 with
@@ -69,8 +69,6 @@ pub struct ActiveSetSolve {
     refinement: Vec<f64>,
     /// D = diag(W) per unknown.
     diagonal: Vec<f64>,
-    /// Whether the solve includes friction (false when every pair is frictionless).
-    frictional: bool,
 }
 
 impl ActiveSetSolve {
@@ -99,8 +97,7 @@ impl ActiveSetSolve {
                 self.restore(contacts, bodies, free);
                 return false;
             }
-            let switched = self.switch_states(contacts, bodies, tolerance);
-            if !switched {
+            if !self.switch_states(contacts, bodies, tolerance, frictionless) {
                 break;
             }
         }
@@ -131,7 +128,6 @@ impl ActiveSetSolve {
         tolerance: f64,
         frictionless: bool,
     ) {
-        self.frictional = !frictionless;
         self.state.clear();
         self.state.extend(contacts.iter().map(|c| {
             let (u_n, _) = contact_velocity(bodies, c);
@@ -139,12 +135,12 @@ impl ActiveSetSolve {
             let closing = (c.bias_n - u_n) * dt > SLACK_FRACTION * tolerance;
             if c.normal_impulse <= 0.0 && !closing {
                 State::Open
-            } else if frictionless || c.mu == 0.0 {
-                State::Closed
-            } else if c.tangent_impulse.abs() >= c.mu * c.normal_impulse.max(0.0) {
+            } else if closed(c, frictionless) == State::Stick
+                && c.tangent_impulse.abs() >= c.mu * c.normal_impulse.max(0.0)
+            {
                 State::Slide(if c.tangent_impulse < 0.0 { -1.0 } else { 1.0 })
             } else {
-                State::Stick
+                closed(c, frictionless)
             }
         }));
     }
@@ -237,10 +233,15 @@ impl ActiveSetSolve {
 /// Sets `bodies` to the free velocities plus every contact's impulse.
 fn reload(contacts: &[Contact], bodies: &mut [SolverBody], free: &[SolverBody]) {
     bodies.copy_from_slice(free);
-    for c in contacts {
-        if c.normal_impulse != 0.0 || c.tangent_impulse != 0.0 {
-            apply(bodies, c, c.normal_impulse, c.tangent_impulse);
-        }
+    apply_impulses(bodies, contacts);
+}
+
+/// The state of a contact just closed: sticking where it has friction.
+fn closed(c: &Contact, frictionless: bool) -> State {
+    if frictionless || c.mu == 0.0 {
+        State::Closed
+    } else {
+        State::Stick
     }
 }
 
@@ -403,6 +404,7 @@ impl ActiveSetSolve {
         contacts: &[Contact],
         bodies: &[SolverBody],
         tolerance: f64,
+        frictionless: bool,
     ) -> bool {
         let slack = SLACK_FRACTION * tolerance;
         let mut switched = false;
@@ -411,13 +413,7 @@ impl ActiveSetSolve {
             let dt = c.wnn_dt * c.inv_wnn;
             let pulls = -c.normal_impulse * c.wnn_dt > slack;
             let next = match self.state[k] {
-                State::Open if (c.bias_n - u_n) * dt > slack => {
-                    if c.mu > 0.0 && self.frictional {
-                        State::Stick
-                    } else {
-                        State::Closed
-                    }
-                }
+                State::Open if (c.bias_n - u_n) * dt > slack => closed(c, frictionless),
                 State::Closed | State::Stick | State::Slide(_) if pulls => State::Open,
                 State::Stick
                     if (c.tangent_impulse.abs() - c.mu * c.normal_impulse) * c.wtt_dt > slack =>

@@ -33,7 +33,8 @@ pub struct Nscd {
     settings: NscdSettings,
     set: ContactSet,
     bodies: Vec<SolverBody>,
-    /// The bodies' velocities before any impulse of this step.
+    /// The bodies' velocities before any impulse of this step (kept only when the
+    /// polish is on).
     free_bodies: Vec<SolverBody>,
     active_set: ActiveSetSolve,
     /// Sweeps between polishes: the interval, doubled by each failed polish up to
@@ -67,6 +68,15 @@ pub(crate) fn apply(bodies: &mut [SolverBody], c: &Contact, dpn: f64, dpt: f64) 
     let bj = &mut bodies[j];
     bj.velocity += bj.inv_mass * impulse;
     bj.omega -= bj.radius_inv_inertia * dpt;
+}
+
+/// Applies every contact's whole impulse to its bodies.
+pub(crate) fn apply_impulses(bodies: &mut [SolverBody], contacts: &[Contact]) {
+    for c in contacts {
+        if c.normal_impulse != 0.0 || c.tangent_impulse != 0.0 {
+            apply(bodies, c, c.normal_impulse, c.tangent_impulse);
+        }
+    }
 }
 
 /// The relative velocity (u_n, u_t) of `c`'s contact point, the wall's surface
@@ -292,7 +302,9 @@ impl ContactSolver for Nscd {
         report.reset(grains.len(), problem.walls.len());
         report.tolerance = self.settings.tolerance;
         load_bodies(grains, &mut self.bodies);
-        self.free_bodies.clone_from(&self.bodies);
+        if self.settings.polish != Polish::Off {
+            self.free_bodies.clone_from(&self.bodies);
+        }
         self.set.detect(
             grains,
             problem.walls,
@@ -306,11 +318,7 @@ impl ContactSolver for Nscd {
         if count > 0 {
             if self.settings.warm_start {
                 self.warm.load(&mut self.set, problem.dt);
-                for c in &self.set.contacts {
-                    if c.normal_impulse != 0.0 || c.tangent_impulse != 0.0 {
-                        apply(&mut self.bodies, c, c.normal_impulse, c.tangent_impulse);
-                    }
-                }
+                apply_impulses(&mut self.bodies, &self.set.contacts);
             }
             self.last_correction.clear();
             self.last_correction.resize(count, f64::INFINITY);
