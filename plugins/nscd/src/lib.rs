@@ -6,6 +6,7 @@ mod params;
 mod polish;
 mod solver;
 mod warm;
+mod worklist;
 
 use sablier_framework::config::plugin_params;
 use sablier_framework::registry::ContactSetup;

@@ -12,11 +12,10 @@
 //! The sliding impulse is μ p_n (the printed algorithm clamps a velocity to μ δv_n), and
 //! ω_i changes by −r_i Δp_t / I_i (the printed one divides by r_j).
 //!
-//! The worklist: a contact is solved again while an update of a contact it shares a
-//! grain with corrected the relative displacement by more than the tolerance (tracked
-//! by stamps on bodies and contacts, so no adjacency list is built). Sweeps visit the
-//! listed contacts in the set's order, alternating direction (symmetric Gauss–Seidel),
-//! which is deterministic and cache friendly.
+//! The worklist (`worklist.rs`): a contact is solved again while an update of a contact
+//! it shares a grain with corrected the relative displacement by more than the
+//! tolerance. Sweeps visit the listed contacts in the set's order, alternating direction
+//! (symmetric Gauss–Seidel), which is deterministic and cache friendly.
 
 use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
@@ -25,6 +24,7 @@ use crate::contacts::{Contact, ContactSet, SolverBody, WALL_FLAG, load_bodies, s
 use crate::params::{Convergence, NscdSettings, Polish};
 use crate::polish::ActiveSetSolve;
 use crate::warm::WarmStart;
+use crate::worklist::Worklist;
 
 /// The longest wait between polishes, in polish intervals.
 const MAX_POLISH_BACKOFF: u32 = 16;
@@ -47,12 +47,7 @@ pub struct Nscd {
     /// `always`: converged steps left before the next polish of a converged solve,
     /// backed off in the same way.
     steps_to_polish: u32,
-    /// Solver clock (advanced at every update) when each body last received a
-    /// correction above the tolerance.
-    body_stamp: Vec<u64>,
-    /// Solver clock when each contact was last solved; a contact is listed while one of
-    /// its bodies changed since.
-    contact_stamp: Vec<u64>,
+    worklist: Worklist,
     last_correction: Vec<f64>,
     warm: WarmStart,
 }
@@ -140,8 +135,7 @@ impl Nscd {
             polish_wait: settings.polish_interval,
             steps_to_polish: 0,
             polished_solves: 0,
-            body_stamp: Vec::new(),
-            contact_stamp: Vec::new(),
+            worklist: Worklist::default(),
             last_correction: Vec::new(),
             warm: WarmStart::default(),
         }
@@ -151,46 +145,17 @@ impl Nscd {
     /// number of sweeps, of updates, and whether it converged.
     fn iterate(&mut self, frictionless: bool) -> (u32, u64, bool) {
         let count = self.set.len();
-        let static_body = self.bodies.len() - 1;
-        let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
-        // Every body "changed" at count 1, every contact was solved at 0: all listed.
-        self.body_stamp.clear();
-        self.body_stamp.resize(self.bodies.len(), 1);
-        self.body_stamp[static_body] = 0;
-        self.contact_stamp.clear();
-        self.contact_stamp.resize(count, 0);
-        let mut clock = 1u64;
+        self.worklist.build(&self.set.contacts, self.bodies.len());
         let mut updates = 0u64;
         let mut next_polish = self.polish_wait;
         self.steps_to_polish = self.steps_to_polish.saturating_sub(1);
         for sweep in 0..self.settings.max_iterations {
-            let mut any = false;
-            for step in 0..count {
-                let k = if sweep % 2 == 0 {
-                    step
-                } else {
-                    count - 1 - step
-                };
-                let c = &mut self.set.contacts[k];
-                let (i, j) = (c.i as usize, c.j as usize);
-                if self.body_stamp[i].max(self.body_stamp[j]) <= self.contact_stamp[k] {
-                    continue;
-                }
-                clock += 1;
-                updates += 1;
-                self.contact_stamp[k] = clock;
-                let correction = update(&mut self.bodies, c, relaxation, frictionless);
-                self.last_correction[k] = correction;
-                if correction > tolerance {
-                    // Stamped after the contact itself, which is therefore solved again.
-                    any = true;
-                    clock += 1;
-                    self.body_stamp[i] = clock;
-                    if j != static_body {
-                        self.body_stamp[j] = clock;
-                    }
-                }
-            }
+            let (any, swept) = if sweep % 2 == 0 {
+                self.sweep_forward(frictionless)
+            } else {
+                self.sweep_backward(frictionless)
+            };
+            updates += swept;
             let local = self.settings.convergence == Convergence::Local;
             let due = sweep + 1 == next_polish;
             let polish = match self.settings.polish {
@@ -208,15 +173,55 @@ impl Nscd {
                     next_polish = next_polish.saturating_add(self.polish_wait);
                 }
                 // Whatever the bodies now hold, every contact is solved again from it.
-                clock += 1;
-                for (k, stamp) in self.body_stamp.iter_mut().enumerate() {
-                    *stamp = if k == static_body { 0 } else { clock };
-                }
+                self.worklist.list_all(count);
             } else if !any && (local || self.verify(frictionless)) {
                 return (sweep + 1, updates, true);
             }
         }
         (self.settings.max_iterations, updates, false)
+    }
+
+    /// Solves listed contact `k`; true if its correction exceeded the tolerance, in which
+    /// case every contact of its grains is listed again (itself included, for the next
+    /// sweep).
+    #[inline(always)]
+    fn solve_listed(&mut self, k: usize, frictionless: bool) -> bool {
+        self.worklist.unlist(k);
+        let c = &mut self.set.contacts[k];
+        let (i, j) = (c.i as usize, c.j as usize);
+        let correction = update(&mut self.bodies, c, self.settings.relaxation, frictionless);
+        self.last_correction[k] = correction;
+        let corrected = correction > self.settings.tolerance;
+        if corrected {
+            self.worklist.list_contacts_of(i);
+            if j != self.bodies.len() - 1 {
+                self.worklist.list_contacts_of(j);
+            }
+        }
+        corrected
+    }
+
+    /// One sweep over the listed contacts in the set's order; returns whether any
+    /// correction exceeded the tolerance, and the number of updates.
+    fn sweep_forward(&mut self, frictionless: bool) -> (bool, u64) {
+        let (mut any, mut updates, mut from) = (false, 0, 0);
+        while let Some(k) = self.worklist.next_from(from) {
+            any |= self.solve_listed(k, frictionless);
+            updates += 1;
+            from = k + 1;
+        }
+        (any, updates)
+    }
+
+    /// As `sweep_forward`, in the reverse order (symmetric Gauss–Seidel).
+    fn sweep_backward(&mut self, frictionless: bool) -> (bool, u64) {
+        let (mut any, mut updates, mut before) = (false, 0, self.set.len());
+        while let Some(k) = self.worklist.previous_before(before) {
+            any |= self.solve_listed(k, frictionless);
+            updates += 1;
+            before = k;
+        }
+        (any, updates)
     }
 
     /// Solves so far whose impulses are the active-set solve's.
@@ -268,7 +273,7 @@ impl Nscd {
             let residual = correction(c, dpn, dpt);
             self.last_correction[k] = residual;
             if residual > tolerance {
-                self.contact_stamp[k] = 0;
+                self.worklist.list(k);
                 converged = false;
             }
         }
