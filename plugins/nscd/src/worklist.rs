@@ -58,7 +58,7 @@ impl Worklist {
     pub fn list_all(&mut self, count: usize) {
         self.listed.clear();
         self.listed.resize(count.div_ceil(WORD), u64::MAX);
-        if count % WORD != 0 {
+        if !count.is_multiple_of(WORD) {
             *self.listed.last_mut().expect("count > 0") = (1u64 << (count % WORD)) - 1;
         }
     }
