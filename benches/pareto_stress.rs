@@ -1,7 +1,10 @@
 //! The stress scenes of `cases/stress/` at full size (the CI tests in `tests/stress.rs`
 //! run them reduced), once per contact model (rapier: δ = 1 % of the smallest radius): the dropped block of 2000 grains, the
 //! 1:1000 mass ratio, the 50 m/s shot, the stack of 100 (10 s), dt_max = 1 s with 400
-//! grains, and the resting pile for 1000 s (`SABLIER_STRESS_REST_END` to shorten it).
+//! grains, and the resting pile for 1000 s (`SABLIER_STRESS_REST_END` to shorten it);
+//! NSCD also runs the stack with its active-set polish (`stack_100_polished`).
+//! `SABLIER_STRESS_ONLY=nscd/large_dt,stack_100` runs only those rows and writes
+//! `pareto_stress_only.csv` and `.png` instead.
 //!
 //! Per run: status (and the error of a run that stopped), wall time, steps, retried
 //! steps, grains lost, the largest overlap against the solver's tolerance δ, the largest
@@ -27,7 +30,11 @@ const MODELS: &[(&str, &[&str])] = &[
 
 /// A scene at full size.
 struct Scene {
+    /// The row's name: the file's stem, or a variant of it.
+    name: &'static str,
     file: &'static str,
+    /// Run with this model only (a variant of one model's settings), or with all.
+    model: Option<&'static str>,
     overrides: Vec<String>,
     /// Grains in the deepest contact chain (upper estimate).
     layers: f64,
@@ -36,23 +43,32 @@ struct Scene {
 }
 
 fn scenes(rest_end: f64) -> Vec<Scene> {
-    let scene = |file, overrides: Vec<String>, layers, rest_from| Scene {
+    let scene = |file: &'static str, overrides: Vec<String>, layers, rest_from| Scene {
+        name: file.trim_end_matches(".toml"),
         file,
+        model: None,
         overrides,
         layers,
         rest_from,
     };
     let rest = vec![format!("case.end_time={rest_end}")];
+    let stack = vec!["case.end_time=10".to_string()];
+    let polished_stack = Scene {
+        name: "stack_100_polished",
+        model: Some("nscd"),
+        ..scene(
+            "stack_100.toml",
+            [stack.clone(), vec!["contact.nscd.polish=always".into()]].concat(),
+            100.0,
+            Some(0.0),
+        )
+    };
     vec![
         scene("drop_block.toml", vec![], 40.0, Some(0.8)),
         scene("mass_ratio.toml", vec![], 4.0, Some(0.3)),
         scene("shot_into_pile.toml", vec![], 10.0, None),
-        scene(
-            "stack_100.toml",
-            vec!["case.end_time=10".into()],
-            100.0,
-            Some(0.0),
-        ),
+        scene("stack_100.toml", stack, 100.0, Some(0.0)),
+        polished_stack,
         scene("large_dt.toml", vec![], 15.0, Some(1.0)),
         scene("resting_pile.toml", rest, 10.0, Some(10.0)),
     ]
@@ -80,9 +96,22 @@ struct Outcome {
 
 fn main() {
     let rest_end: f64 = common::env_number("SABLIER_STRESS_REST_END", 1000.0);
+    // `model/name` or `name` items, comma separated: run only those rows.
+    let only: Vec<String> = std::env::var("SABLIER_STRESS_ONLY")
+        .map(|v| v.split(',').map(|s| s.trim().to_string()).collect())
+        .unwrap_or_default();
+    let chosen = |model: &str, name: &str| {
+        only.is_empty()
+            || only
+                .iter()
+                .any(|o| o == name || *o == format!("{model}/{name}"))
+    };
     let mut outcomes = Vec::new();
     for (model, selects) in MODELS {
         for scene in scenes(rest_end) {
+            if scene.model.is_some_and(|m| m != *model) || !chosen(model, scene.name) {
+                continue;
+            }
             let mut all: Vec<String> = selects.iter().map(|s| s.to_string()).collect();
             all.extend(scene.overrides.iter().cloned());
             all.push("case.vtk=false".into());
@@ -93,8 +122,13 @@ fn main() {
     let table = table(&outcomes);
     table.print();
     let results = common::results_dir();
-    let csv = table.write_csv(&results.join("pareto_stress.csv"));
-    let png = results.join("pareto_stress.png");
+    // A partial run keeps the full run's files.
+    let stem = match only.is_empty() {
+        true => "pareto_stress",
+        false => "pareto_stress_only",
+    };
+    let csv = table.write_csv(&results.join(format!("{stem}.csv")));
+    let png = results.join(format!("{stem}.png"));
     plot(&outcomes, &png).expect("pareto_stress.png is written");
     println!("wrote {} and {}", csv.display(), png.display());
 }
@@ -105,7 +139,7 @@ fn run_scene(scene: &Scene, model: &'static str, overrides: &[String]) -> Outcom
     let (_, sim) = sablier::load_case(&path, overrides).unwrap_or_else(|e| panic!("{e}"));
     let mass: f64 = sim.state.grains.mass.iter().sum();
     let g = sim.state.gravity.norm();
-    let out = common::scratch(&format!("pareto_stress/{model}/{file}"));
+    let out = common::scratch(&format!("pareto_stress/{model}/{}", scene.name));
     let start = Instant::now();
     let result = common::try_run_case(&path, overrides, &out);
     let wall_time = common::seconds_since(start);
@@ -156,7 +190,7 @@ fn run_scene(scene: &Scene, model: &'static str, overrides: &[String]) -> Outcom
         .into_iter()
         .fold(0.0, f64::max);
     let outcome = Outcome {
-        scene: file.trim_end_matches(".toml"),
+        scene: scene.name,
         model,
         status: if result.is_ok() {
             "completed"

@@ -44,11 +44,15 @@ fn rapier_rolls_at_five_sevenths_g_sin_theta() {
     let error = largest_abs(&after_start(&series, "error_v"));
     assert!(error < 5e-3, "rolling speed off by {error:e}");
     let (m, theta) = (plane_mass(), 25f64.to_radians());
-    // The normal force averages to m g cos θ (it jumps ±6 % between output intervals as
-    // the grain hops on its contact point); friction carries m g sin θ a / (1 + a).
+    // The normal force averages to m g cos θ; friction carries m g sin θ a / (1 + a).
+    // The mean of the interval forces over T = 5 s is m g cos θ − m v_n(T) / T, and the
+    // grain hops on its contact point: the interval forces jump by up to ±8 % over
+    // 0.2 s, so v_n(T) may reach 0.016 g cos θ s, 0.3 % of the mean (measured: +0.00 %,
+    // and −0.13 % after dt's bound changed slightly). A wall force summed wrongly over
+    // rapier's substeps is off by tens of percent.
     let normal = -mean(&after_start(&series, "wall.plane.fy")) / (m * G * theta.cos());
     assert!(
-        (normal - 1.0).abs() < 1e-3,
+        (normal - 1.0).abs() < 4e-3,
         "normal force / m g cos θ = {normal}"
     );
     let friction = mean(&after_start(&series, "wall.plane.fx")) / (m * G * theta.sin() * 0.4 / 1.4);

@@ -57,17 +57,16 @@ const MODELS: &[Model] = &[
         overrides: &["contact.solver=rapier"],
         allowance: |_, sim| 0.01 * sim.state.grains.min_radius().expect("grains"),
         // Known limits of the baseline at its defaults, each the first check it fails
-        // (README, "Stress tests"): overlaps of 1.25 % (dropped block), 1.1 % (shot) and
-        // 6.1 % (resting pile) of r_min; a grain of the 1:1000 bed pushed 0.14 mm into
-        // the floor and one 0.05 mm into a wall with dt_max = 1 s; the stack of
-        // 100 gains 7.8 J and throws 5 grains out of the domain within 1 s.
+        // (README, "Stress tests"): overlaps of 1.1 % (shot) and 1.8 % (dt_max = 1 s) of
+        // r_min; a grain of the 1:1000 bed pushed 0.14 mm into the floor and one of the
+        // resting pile 0.03 mm into a wall; the stack of 100 gains 7.8 J and throws 5
+        // grains out of the domain within 1 s. (The dropped block of 500 passes.)
         known_limits: &[
-            ("drop_block", "overlap"),
             ("mass_ratio", "left its box"),
             ("shot_into_pile", "overlap"),
             ("stack_100", "grains lost"),
-            ("large_dt", "left its box"),
-            ("resting_pile", "overlap"),
+            ("large_dt", "overlap"),
+            ("resting_pile", "left its box"),
         ],
     },
 ];

@@ -175,15 +175,7 @@ fn run_loop(
         let target = (frame as f64 * settings.output_every).min(settings.end_time);
         while sim.state.time < target {
             let remaining = target - sim.state.time;
-            // Split the approach to an output time evenly rather than end on a sliver.
-            let limit = if remaining <= settings.dt_max * (1.0 + 1e-9) {
-                remaining
-            } else if remaining < 2.0 * settings.dt_max {
-                0.5 * remaining
-            } else {
-                settings.dt_max
-            };
-            let dt = step(sim, ws, limit)?;
+            let dt = step(sim, ws, remaining)?;
             if dt == remaining {
                 sim.state.time = target;
             }

@@ -47,34 +47,54 @@ fn lap(clock: &mut Instant) -> f64 {
     seconds
 }
 
-/// Largest dt for which no grain moves more than half the alert distance, estimated
-/// from the speeds at the start of the step plus what gravity adds over `dt_max`.
+/// Largest dt (at most `dt_max`) for which no grain moves more than half the alert
+/// distance A, from the speeds at the start of the step and gravity: a grain in free
+/// flight moves by dt (v + g dt) in a semi-implicit Euler step, so dt is the positive
+/// root of g dt² + v dt = A, written 2A / (v + √(v² + 4 g A)) to stay exact at g = 0.
+/// A wall moves by its speed times dt. (Contacts and drag can speed a grain up beyond
+/// this; the step checks the speeds after the solve and retries.)
 pub fn stable_dt(state: &State, dt_max: f64) -> f64 {
-    let gravity_gain = state.gravity.norm() * dt_max;
+    let reach = 0.5 * state.alert_distance;
+    let g = state.gravity.norm();
     let grain_speed = (0..state.grains.len())
         .filter(|&i| state.grains.inv_mass[i] > 0.0)
         .map(|i| state.grains.velocity[i].norm())
-        .fold(0.0, f64::max)
-        + gravity_gain;
+        .fold(0.0, f64::max);
     let wall_speed = state
         .walls
         .iter()
         .map(|w| w.geometry_speed())
         .fold(0.0, f64::max);
-    let speed = grain_speed.max(wall_speed);
-    if speed > 0.0 {
-        dt_max.min(0.5 * state.alert_distance / speed)
+    let grain_dt =
+        2.0 * reach / (grain_speed + (grain_speed * grain_speed + 4.0 * g * reach).sqrt());
+    let wall_dt = reach / wall_speed;
+    // Both are +∞ when nothing moves and nothing pulls (x / 0 = ∞ for x > 0).
+    dt_max.min(grain_dt).min(wall_dt)
+}
+
+/// The step towards an output `remaining` seconds away: the stable `dt`, or the whole
+/// remainder when it fits, or half of it when two steps would otherwise end on a sliver.
+/// (A sliver step is not harmless: the solve's velocity tolerance is δ/dt, so a step of
+/// 0.15 ms after steps of 9.8 ms let a pile at rest show 40 times its kinetic energy in
+/// the output row.)
+fn toward_output(dt: f64, remaining: f64) -> f64 {
+    if remaining <= dt * (1.0 + 1e-9) {
+        remaining
+    } else if remaining < 2.0 * dt {
+        0.5 * remaining
     } else {
-        dt_max
+        dt
     }
 }
 
-/// Advances `sim` by one accepted step of at most `dt_limit`; returns the dt taken.
-pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, dt_limit: f64) -> Result<f64, RunError> {
+/// Advances `sim` by one accepted step towards the next output, `remaining` seconds
+/// away; returns the dt taken (`remaining` itself when the step reaches the output).
+pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, remaining: f64) -> Result<f64, RunError> {
     let mut clock = Instant::now();
+    let dt_limit = sim.settings.dt_max.min(remaining);
     sim.scenario.act(&mut sim.state, dt_limit);
     ws.times.scenario += lap(&mut clock);
-    let mut dt = stable_dt(&sim.state, dt_limit);
+    let mut dt = toward_output(stable_dt(&sim.state, dt_limit), remaining);
     let mut retries = 0;
     loop {
         match attempt(sim, ws, dt, &mut clock)? {

@@ -4,7 +4,9 @@
 
 use sablier_framework::Vec2;
 use sablier_framework::broadphase::CellGrid;
-use sablier_framework::model::{CircleSide, Grains, Materials, Wall, WallShape, perp};
+use sablier_framework::model::{
+    CircleSide, Grains, Materials, Wall, WallProximity, WallShape, perp,
+};
 
 /// Marks a wall contact's key; wall keys sort after every grain–grain key.
 pub const WALL_FLAG: u64 = 1 << 63;
@@ -76,30 +78,34 @@ pub fn store_bodies(bodies: &[SolverBody], grains: &mut Grains) {
     }
 }
 
-/// How much farther into a concave wall (the inside of a circle) a grain drifts in one
-/// step than the linearised gap says: moving straight at velocity v from distance d to
-/// the centre, it ends at √((d + v_n dt)² + (v_t dt)²) ≈ d + v_n dt + v_t² dt² / (2d).
-/// Without this term a ring of grains turning with a drum penetrates the wall by
-/// v_t² dt² / (2R) every step and must be pushed back against its own neighbours.
-/// Segments and the outside of circles are flat or convex: the linearised gap is
-/// exact or conservative there.
-fn concave_drift(wall: &Wall, position: Vec2, velocity: Vec2, dt: f64) -> f64 {
-    match wall.shape {
-        WallShape::Circle {
-            centre,
-            side: CircleSide::Inside,
-            ..
-        } => {
-            let offset = position - centre;
-            let distance = offset.norm();
-            if distance == 0.0 {
-                return 0.0;
-            }
-            let v_t = (velocity - wall.motion.velocity).dot(&perp(offset / distance));
-            v_t * v_t * dt * dt / (2.0 * distance)
-        }
-        _ => 0.0,
-    }
+/// The inside of a circle bends towards a grain moving along it, so there the gap
+/// linearised at the grain's position is not conservative: moving straight at v from
+/// distance d to the centre, the grain ends at √((d + v_n dt)² + (v_t dt)²), farther out
+/// by about v_t² dt² / (2d), and a ring of grains turning with a drum would sink into the
+/// wall by that much every step. There the gap is linearised about the predicted
+/// position x* = x + (v* − w) dt instead (v* the free velocity, w the wall's
+/// translation): with n* the normal and g* the gap at x*, the end-of-step gap is
+/// g* − n*·(v − v*) dt, exact to O(|v − v*|² dt² / d). The constraint u_n = −v·n* ≥
+/// −(g*/dt + v*·n*) replaces u_n ≥ −(g/dt + w·n). (Correcting the drift with v* alone,
+/// v* t² dt² / (2d), left an error of O(|v − v*| |v| dt² / d): 35 % of the tolerance in a
+/// drum at Fr = 2.) Segments and the outside of circles are flat or convex: the
+/// linearisation at x is exact or conservative there.
+fn predicted_proximity(
+    wall: &Wall,
+    position: Vec2,
+    radius: f64,
+    free_velocity: Vec2,
+    dt: f64,
+) -> Option<WallProximity> {
+    let WallShape::Circle {
+        side: CircleSide::Inside,
+        ..
+    } = wall.shape
+    else {
+        return None;
+    };
+    let predicted = position + (free_velocity - wall.motion.velocity) * dt;
+    Some(wall.proximity(predicted, radius))
 }
 
 impl ContactSet {
@@ -166,12 +172,20 @@ impl ContactSet {
                 if near.gap >= alert {
                     continue;
                 }
+                // The velocity about which the end-of-step gap is linearised: the
+                // wall's surface (exact for flat and convex walls), or the grain's own
+                // free velocity about its predicted position (concave walls).
+                let free = bodies[i].velocity;
+                let (near, reference) =
+                    match predicted_proximity(wall, grains.position[i], grains.radius[i], free, dt)
+                    {
+                        Some(predicted) => (predicted, free),
+                        None => (near, wall.surface_velocity(near.point)),
+                    };
+                let bias_n = near.gap / dt + reference.dot(&near.normal);
                 let surface = wall.surface_velocity(near.point);
                 let mu = materials.friction(grains.material[i], wall.material);
                 let key = WALL_FLAG | ((i as u64) << 32) | w as u64;
-                let gap =
-                    near.gap - concave_drift(wall, grains.position[i], bodies[i].velocity, dt);
-                let bias_n = gap / dt + surface.dot(&near.normal);
                 self.push(
                     bodies,
                     i as u32,
