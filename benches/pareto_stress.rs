@@ -212,8 +212,8 @@ fn run_scene(scene: &Scene, model: &'static str, overrides: &[String]) -> Outcom
         sink_bound: chain,
     };
     println!(
-        "{model} {file}: {} in {wall_time:.0} s {}",
-        outcome.status, outcome.error
+        "{model} {}: {} in {wall_time:.0} s {}",
+        scene.name, outcome.status, outcome.error
     );
     outcome
 }
