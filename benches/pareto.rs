@@ -76,9 +76,11 @@ impl Setting {
     }
 }
 
-const NSCD_BASE: [&str; 3] = [
+/// Gauss–Seidel's settings: the polish that `stack_100.toml` turns on is off here.
+const NSCD_BASE: [&str; 4] = [
     "contact.nscd.relaxation=1",
     "contact.nscd.warm_start=true",
+    "contact.nscd.polish=off",
     "case.dt_max=1e-3",
 ];
 

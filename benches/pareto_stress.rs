@@ -2,7 +2,8 @@
 //! run them reduced), once per contact model (rapier: δ = 1 % of the smallest radius): the dropped block of 2000 grains, the
 //! 1:1000 mass ratio, the 50 m/s shot, the stack of 100 (10 s), dt_max = 1 s with 400
 //! grains, and the resting pile for 1000 s (`SABLIER_STRESS_REST_END` to shorten it);
-//! NSCD also runs the stack with its active-set polish (`stack_100_polished`).
+//! NSCD also runs the stack without the active-set polish that its case turns on
+//! (`stack_100_gauss_seidel`).
 //! `SABLIER_STRESS_ONLY=nscd/large_dt,stack_100` runs only those rows and writes
 //! `pareto_stress_only.csv` and `.png` instead.
 //!
@@ -53,12 +54,12 @@ fn scenes(rest_end: f64) -> Vec<Scene> {
     };
     let rest = vec![format!("case.end_time={rest_end}")];
     let stack = vec!["case.end_time=10".to_string()];
-    let polished_stack = Scene {
-        name: "stack_100_polished",
+    let gauss_seidel_stack = Scene {
+        name: "stack_100_gauss_seidel",
         model: Some("nscd"),
         ..scene(
             "stack_100.toml",
-            [stack.clone(), vec!["contact.nscd.polish=always".into()]].concat(),
+            [stack.clone(), vec!["contact.nscd.polish=off".into()]].concat(),
             100.0,
             Some(0.0),
         )
@@ -68,7 +69,7 @@ fn scenes(rest_end: f64) -> Vec<Scene> {
         scene("mass_ratio.toml", vec![], 4.0, Some(0.3)),
         scene("shot_into_pile.toml", vec![], 10.0, None),
         scene("stack_100.toml", stack, 100.0, Some(0.0)),
-        polished_stack,
+        gauss_seidel_stack,
         scene("large_dt.toml", vec![], 15.0, Some(1.0)),
         scene("resting_pile.toml", rest, 10.0, Some(10.0)),
     ]

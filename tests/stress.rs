@@ -339,7 +339,8 @@ fn shot_at_fifty_metres_per_second_into_a_pile() {
 fn stack_of_a_hundred_carries_its_weight() {
     for model in MODELS {
         guarded(model, "stack_100", || {
-            let run = run_scene("stack_100.toml", model, &[]);
+            // Gauss–Seidel alone (the case turns the polish on; the next test runs it).
+            let run = run_scene("stack_100.toml", model, &["contact.nscd.polish=off"]);
             let expect = Expect {
                 layers: 100.0,
                 rest_from: Some(0.0),
@@ -363,7 +364,8 @@ fn stack_of_a_hundred_carries_its_weight() {
     }
 }
 
-/// The same stack with NSCD's active-set polish after every converged solve: the
+/// The same stack with NSCD's active-set polish after every converged solve (the
+/// case's setting, written out here as well): the
 /// floor carries N m g to round-off at every output and the column is at rest, where
 /// Gauss–Seidel alone lets it breathe within its tolerance (floor force within 4 %,
 /// kinetic energy up to 1e-3 J).
