@@ -65,11 +65,16 @@ pub fn stable_dt(state: &State, dt_max: f64) -> f64 {
         .iter()
         .map(|w| w.geometry_speed())
         .fold(0.0, f64::max);
-    let grain_dt =
-        2.0 * reach / (grain_speed + (grain_speed * grain_speed + 4.0 * g * reach).sqrt());
+    let grain_dt = free_flight_dt(grain_speed, g, reach);
     let wall_dt = reach / wall_speed;
     // Both are +∞ when nothing moves and nothing pulls (x / 0 = ∞ for x > 0).
     dt_max.min(grain_dt).min(wall_dt)
+}
+
+/// The dt in which a grain at `speed` under gravity `g` moves by `reach` in one
+/// semi-implicit Euler step: the positive root of g dt² + speed dt = reach.
+fn free_flight_dt(speed: f64, g: f64, reach: f64) -> f64 {
+    2.0 * reach / (speed + (speed * speed + 4.0 * g * reach).sqrt())
 }
 
 /// The step towards an output `remaining` seconds away: the stable `dt`, or the whole
@@ -248,4 +253,37 @@ fn integrate(state: &mut State, dt: f64) -> Result<(), RunError> {
     state.time += dt;
     state.steps += 1;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{free_flight_dt, toward_output};
+
+    #[test]
+    fn a_free_flight_step_moves_a_grain_by_exactly_the_reach() {
+        let reach = 1.25e-3;
+        for (speed, g) in [(0.0, 9.81), (0.3, 9.81), (40.0, 9.81), (2.0, 0.0)] {
+            let dt = free_flight_dt(speed, g, reach);
+            // Semi-implicit Euler: x += dt (v + g dt).
+            let moved = dt * (speed + g * dt);
+            assert!(
+                (moved - reach).abs() <= 1e-15,
+                "v = {speed}, g = {g}: {moved}"
+            );
+        }
+        assert_eq!(free_flight_dt(0.0, 0.0, reach), f64::INFINITY);
+    }
+
+    #[test]
+    fn the_approach_to_an_output_never_ends_on_a_sliver() {
+        let dt = 9.8e-3;
+        assert_eq!(toward_output(dt, 0.5), dt);
+        assert_eq!(toward_output(dt, 2.0 * dt), dt);
+        // 0.15 ms would be left after a full step: two equal steps instead.
+        let remaining = dt + 1.5e-4;
+        let first = toward_output(dt, remaining);
+        assert_eq!(first, 0.5 * remaining);
+        assert_eq!(toward_output(dt, remaining - first), remaining - first);
+        assert_eq!(toward_output(dt, 3e-3), 3e-3);
+    }
 }
