@@ -5,7 +5,8 @@
 //! NSCD also runs the stack without the active-set polish that its case turns on
 //! (`stack_100_gauss_seidel`).
 //! `SABLIER_STRESS_ONLY=nscd/large_dt,stack_100` runs only those rows and writes
-//! `pareto_stress_only.csv` and `.png` instead.
+//! `pareto_stress_only.csv` and `.png` instead; `SABLIER_STRESS_REPLOT=1` redraws
+//! `pareto_stress.png` from `pareto_stress.csv`.
 //!
 //! Per run: status (and the error of a run that stopped), wall time, steps, retried
 //! steps, grains lost, the largest overlap against the solver's tolerance δ, the largest
@@ -107,6 +108,14 @@ fn main() {
                 .iter()
                 .any(|o| o == name || *o == format!("{model}/{name}"))
     };
+    let results = common::results_dir();
+    if std::env::var_os("SABLIER_STRESS_REPLOT").is_some() {
+        let png = results.join("pareto_stress.png");
+        let bars = bars_from_csv(&results.join("pareto_stress.csv"));
+        plot(&bars, &png).expect("pareto_stress.png is written");
+        println!("replotted {} from pareto_stress.csv", png.display());
+        return;
+    }
     let mut outcomes = Vec::new();
     for (model, selects) in MODELS {
         for scene in scenes(rest_end) {
@@ -122,7 +131,6 @@ fn main() {
     }
     let table = table(&outcomes);
     table.print();
-    let results = common::results_dir();
     // A partial run keeps the full run's files.
     let stem = match only.is_empty() {
         true => "pareto_stress",
@@ -130,7 +138,8 @@ fn main() {
     };
     let csv = table.write_csv(&results.join(format!("{stem}.csv")));
     let png = results.join(format!("{stem}.png"));
-    plot(&outcomes, &png).expect("pareto_stress.png is written");
+    let bars: Vec<Bars> = outcomes.iter().map(Bars::of).collect();
+    plot(&bars, &png).expect("pareto_stress.png is written");
     println!("wrote {} and {}", csv.display(), png.display());
 }
 
@@ -261,44 +270,84 @@ fn table(outcomes: &[Outcome]) -> Table {
     table
 }
 
+/// What the plot shows of one run.
+struct Bars {
+    label: String,
+    completed: bool,
+    /// Overlap / δ and energy rise / bound.
+    ratios: [f64; 2],
+}
+
+impl Bars {
+    fn of(o: &Outcome) -> Bars {
+        Bars {
+            label: format!("{} {}", o.model, o.scene),
+            completed: o.status == "completed",
+            ratios: [o.overlap_ratio, o.energy_rise / o.energy_bound],
+        }
+    }
+}
+
+/// The bars of a written `pareto_stress.csv` (`SABLIER_STRESS_REPLOT=1`).
+fn bars_from_csv(path: &Path) -> Vec<Bars> {
+    let rows = Series::read(path);
+    let (scene, model, status) = (
+        rows.texts("scene"),
+        rows.texts("model"),
+        rows.texts("status"),
+    );
+    let overlap = rows.numbers("max_overlap_over_tolerance");
+    let (rise, bound) = (
+        rows.numbers("energy_rise_J"),
+        rows.numbers("energy_bound_J"),
+    );
+    (0..scene.len())
+        .map(|k| Bars {
+            label: format!("{} {}", model[k], scene[k]),
+            completed: status[k] == "completed",
+            ratios: [overlap[k], rise[k] / bound[k]],
+        })
+        .collect()
+}
+
 /// Bars per run: overlap / δ and energy rise / bound; a run that stopped is drawn red.
-fn plot(outcomes: &[Outcome], path: &Path) -> PlotResult {
+/// Labels run down under their bars, so that a dozen runs stay readable.
+fn plot(runs: &[Bars], path: &Path) -> PlotResult {
     common::register_font();
-    let root = BitMapBackend::new(path, (1100, 600)).into_drawing_area();
+    let width = (90 * runs.len() as u32).max(700);
+    let root = BitMapBackend::new(path, (width, 760)).into_drawing_area();
     root.fill(&WHITE)?;
-    let n = outcomes.len() as f64;
+    let n = runs.len() as f64;
     let mut chart = ChartBuilder::on(&root)
         .caption(
             "Stress scenes at full size: overlap / tolerance (left bar), energy rise / bound (right)",
             ("sans-serif", 20),
         )
         .margin(15)
-        .x_label_area_size(60)
+        .x_label_area_size(220)
         .y_label_area_size(60)
         .build_cartesian_2d(0.0..n, 0.0..1.5)?;
-    let labels: Vec<String> = outcomes
-        .iter()
-        .map(|o| format!("{} {}", o.model, o.scene))
-        .collect();
     chart
         .configure_mesh()
         .disable_x_mesh()
-        .x_labels(outcomes.len() * 2 + 1)
-        .x_label_formatter(&|x| {
-            let k = (x - 0.5).round();
-            match (x - 0.5 - k).abs() < 0.01 && k >= 0.0 {
-                true => labels.get(k as usize).cloned().unwrap_or_default(),
-                false => String::new(),
-            }
-        })
-        .label_style(("sans-serif", 13))
+        .x_labels(0)
+        .y_label_style(("sans-serif", 13))
         .y_desc("ratio (above 1 fails)")
         .draw()?;
-    for (k, o) in outcomes.iter().enumerate() {
+    let upright =
+        TextStyle::from(("sans-serif", 14).into_font()).transform(FontTransform::Rotate90);
+    for (k, run) in runs.iter().enumerate() {
+        let (x, y) = chart.backend_coord(&(k as f64 + 0.5, 0.0));
+        root.draw(&Text::new(
+            run.label.clone(),
+            (x + 7, y + 8),
+            upright.clone(),
+        ))?;
+    }
+    for (k, run) in runs.iter().enumerate() {
         let x = k as f64;
-        let colour = if o.status == "completed" { BLUE } else { RED };
-        let ratios = [o.overlap_ratio, o.energy_rise / o.energy_bound];
-        for (j, ratio) in ratios.iter().enumerate() {
+        let colour = if run.completed { BLUE } else { RED };
+        for (j, ratio) in run.ratios.iter().enumerate() {
             let left = x + 0.15 + 0.35 * j as f64;
             let bar = [(left, 0.0), (left + 0.3, ratio.min(1.5))];
             chart.draw_series([Rectangle::new(
