@@ -58,6 +58,11 @@ fn unconverged_contact_solve_stops_the_run_readably() {
         stderr.contains("did not converge") && stderr.contains("after 2 retries"),
         "{stderr}"
     );
+    // The advice names the key that exists: the solver's own table.
+    assert!(
+        stderr.contains("raise contact.nscd.max_iterations"),
+        "{stderr}"
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "failed");

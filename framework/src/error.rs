@@ -68,9 +68,11 @@ impl std::error::Error for InputError {}
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error(
-        "contact solve did not converge at t = {time:.6e} s (step {step}) after {retries} retries with smaller dt (last dt = {dt:.3e} s): residual {residual:.3e} m > tolerance {tolerance:.3e} m; raise contact.max_iterations or lower case.dt_max"
+        "contact solve did not converge at t = {time:.6e} s (step {step}) after {retries} retries with smaller dt (last dt = {dt:.3e} s): residual {residual:.3e} m > tolerance {tolerance:.3e} m; raise contact.{solver}.max_iterations or lower case.dt_max"
     )]
     NotConverged {
+        /// The contact solver's name, whose table holds its iteration cap.
+        solver: String,
         time: f64,
         step: u64,
         retries: u32,

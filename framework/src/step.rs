@@ -117,6 +117,7 @@ pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, remaining: f64) -> Res
             }
             Err(Rejection::NotConverged) => {
                 return Err(RunError::NotConverged {
+                    solver: sim.plugins.contact.clone(),
                     time: sim.state.time,
                     step: sim.state.steps,
                     retries,
