@@ -279,12 +279,17 @@ struct Bars {
 }
 
 impl Bars {
-    fn of(o: &Outcome) -> Bars {
+    fn new(model: &str, scene: &str, status: &str, overlap: f64, rise: f64, bound: f64) -> Bars {
         Bars {
-            label: format!("{} {}", o.model, o.scene),
-            completed: o.status == "completed",
-            ratios: [o.overlap_ratio, o.energy_rise / o.energy_bound],
+            label: format!("{model} {scene}"),
+            completed: status == "completed",
+            ratios: [overlap, rise / bound],
         }
+    }
+
+    fn of(o: &Outcome) -> Bars {
+        let (rise, bound) = (o.energy_rise, o.energy_bound);
+        Bars::new(o.model, o.scene, &o.status, o.overlap_ratio, rise, bound)
     }
 }
 
@@ -302,10 +307,10 @@ fn bars_from_csv(path: &Path) -> Vec<Bars> {
         rows.numbers("energy_bound_J"),
     );
     (0..scene.len())
-        .map(|k| Bars {
-            label: format!("{} {}", model[k], scene[k]),
-            completed: status[k] == "completed",
-            ratios: [overlap[k], rise[k] / bound[k]],
+        .map(|k| {
+            Bars::new(
+                &model[k], &scene[k], &status[k], overlap[k], rise[k], bound[k],
+            )
         })
         .collect()
 }

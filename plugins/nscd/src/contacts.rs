@@ -87,7 +87,7 @@ pub fn store_bodies(bodies: &[SolverBody], grains: &mut Grains) {
 /// translation): with n* the normal and g* the gap at x*, the end-of-step gap is
 /// g* − n*·(v − v*) dt, exact to O(|v − v*|² dt² / d). The constraint u_n = −v·n* ≥
 /// −(g*/dt + v*·n*) replaces u_n ≥ −(g/dt + w·n). (Correcting the drift with v* alone,
-/// v* t² dt² / (2d), left an error of O(|v − v*| |v| dt² / d): 35 % of the tolerance in a
+/// v*_t² dt² / (2d), left an error of O(|v − v*| |v| dt² / d): 35 % of the tolerance in a
 /// drum at Fr = 2.) Segments and the outside of circles are flat or convex: the
 /// linearisation at x is exact or conservative there.
 fn predicted_proximity(
@@ -172,18 +172,16 @@ impl ContactSet {
                 if near.gap >= alert {
                     continue;
                 }
-                // The velocity about which the end-of-step gap is linearised: the
-                // wall's surface (exact for flat and convex walls), or the grain's own
-                // free velocity about its predicted position (concave walls).
                 let free = bodies[i].velocity;
-                let (near, reference) =
-                    match predicted_proximity(wall, grains.position[i], grains.radius[i], free, dt)
-                    {
-                        Some(predicted) => (predicted, free),
-                        None => (near, wall.surface_velocity(near.point)),
-                    };
-                let bias_n = near.gap / dt + reference.dot(&near.normal);
+                let predicted =
+                    predicted_proximity(wall, grains.position[i], grains.radius[i], free, dt);
+                let near = predicted.unwrap_or(near);
                 let surface = wall.surface_velocity(near.point);
+                // The velocity about which the end-of-step gap is linearised: the grain's
+                // own free velocity about its predicted position (concave walls), or the
+                // wall's surface (exact for flat and convex walls).
+                let reference = if predicted.is_some() { free } else { surface };
+                let bias_n = near.gap / dt + reference.dot(&near.normal);
                 let mu = materials.friction(grains.material[i], wall.material);
                 let key = WALL_FLAG | ((i as u64) << 32) | w as u64;
                 self.push(

@@ -5,8 +5,8 @@
 //! last solved. The listed contacts are bits in contact order, so a sweep visits only
 //! them, in the set's (spatial) order, forward or backward, without touching the others;
 //! the contacts of each grain come from an adjacency built once per solve. (Testing every
-//! contact at every sweep read the whole contact array for about one update in five on
-//! the `2d_mill` drum.)
+//! contact at every sweep instead was 20 % slower on a resting pile, where few contacts
+//! stay listed; on the `2d_mill` drum the two are level.)
 
 use crate::contacts::Contact;
 
@@ -78,8 +78,7 @@ impl Worklist {
     pub fn list_contacts_of(&mut self, body: usize) {
         let (start, end) = (self.first[body] as usize, self.first[body + 1] as usize);
         for a in start..end {
-            let k = self.adjacent[a] as usize;
-            self.listed[k / WORD] |= 1 << (k % WORD);
+            self.list(self.adjacent[a] as usize);
         }
     }
 
