@@ -222,6 +222,33 @@ fn bad_polish_settings() {
     }
 }
 
+/// A negative `far_gap` (a length) and a `retry_dt_growth` that does not grow are
+/// refused with their key and line.
+#[test]
+fn bad_far_gap_and_retry_growth() {
+    let message = refused_variant(
+        "negative_far_gap",
+        (
+            "solver = \"nscd\"\n",
+            0,
+            "solver = \"nscd\"\n[contact.nscd]\nfar_gap = -1e-3\n",
+        ),
+        "far_gap = -1e-3",
+        "contact.nscd.far_gap",
+    );
+    assert!(message.contains("non-negative"), "{message}");
+    for growth in ["1.0", "0.5"] {
+        let line = format!("retry_dt_growth = {growth}");
+        let message = refused_variant(
+            "retry_growth",
+            ("dt_max = 1e-3\n", 0, &format!("dt_max = 1e-3\n{line}\n")),
+            &line,
+            "case.retry_dt_growth",
+        );
+        assert!(message.contains("above 1"), "{message}");
+    }
+}
+
 /// A solver's parameter written directly under `[contact]` is refused with a pointer to
 /// the solver's own table, so that switching `contact.solver` never leaves it unread.
 #[test]

@@ -46,6 +46,8 @@ pub struct RunSettings {
     pub dt_max: f64,
     pub output_every: f64,
     pub max_step_retries: u32,
+    /// `case.retry_dt_growth`: None when off.
+    pub retry_dt_growth: Option<f64>,
     pub vtk: bool,
     pub step_log: bool,
 }
@@ -92,14 +94,19 @@ fn plugin_name(
     }
 }
 
+fn above_one(value: f64, key: &str) -> Result<f64, InputError> {
+    finite_above(value, 1.0, key, "must be a finite growth factor above 1")
+}
+
 fn positive(value: f64, key: &str) -> Result<f64, InputError> {
-    if value > 0.0 && value.is_finite() {
+    finite_above(value, 0.0, key, "must be positive and finite")
+}
+
+fn finite_above(value: f64, bound: f64, key: &str, rule: &str) -> Result<f64, InputError> {
+    if value > bound && value.is_finite() {
         Ok(value)
     } else {
-        Err(InputError::at(
-            key,
-            format!("must be positive and finite, got {value}"),
-        ))
+        Err(InputError::at(key, format!("{rule}, got {value}")))
     }
 }
 
@@ -122,6 +129,10 @@ fn assemble(
         dt_max: positive(section.dt_max, "case.dt_max")?,
         output_every: positive(section.output_every, "case.output_every")?,
         max_step_retries: section.max_step_retries,
+        retry_dt_growth: section
+            .retry_dt_growth
+            .map(|growth| above_one(growth, "case.retry_dt_growth"))
+            .transpose()?,
         vtk: section.vtk,
         step_log: section.step_log,
     };

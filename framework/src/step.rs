@@ -32,6 +32,10 @@ pub struct StepWorkspace {
     pub retries: u64,
     /// Contact updates of rejected attempts (their time is in `times.contact`).
     pub rejected_updates: u64,
+    /// With `case.retry_dt_growth`: the longest dt the contact solve is trusted with,
+    /// the dt of the last step it converged on only after a retry, grown by that
+    /// factor per step since. None until a solve fails.
+    converged_dt: Option<f64>,
 }
 
 /// Why a step attempt was rejected.
@@ -99,14 +103,19 @@ pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, remaining: f64) -> Res
     let dt_limit = sim.settings.dt_max.min(remaining);
     sim.scenario.act(&mut sim.state, dt_limit);
     ws.times.scenario += lap(&mut clock);
-    let mut dt = toward_output(stable_dt(&sim.state, dt_limit), remaining);
+    let mut dt = toward_output(
+        stable_dt(&sim.state, dt_limit).min(ws.converged_dt.unwrap_or(f64::INFINITY)),
+        remaining,
+    );
     let mut retries = 0;
+    let mut unconverged = false;
     loop {
         match attempt(sim, ws, dt, &mut clock)? {
             Ok(()) => break,
             Err(rejection) if retries < sim.settings.max_step_retries => {
                 retries += 1;
                 ws.retries += 1;
+                unconverged |= matches!(rejection, Rejection::NotConverged);
                 ws.rejected_updates += ws.report.updates;
                 dt = match rejection {
                     Rejection::NotConverged => 0.5 * dt,
@@ -136,6 +145,16 @@ pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, remaining: f64) -> Res
                 });
             }
         }
+    }
+    // Opt-in: on the 2d_mill spin-up it halves the work of failed solves, but any change
+    // of the dt sequence changes round-off, and the polished stack of 100 (an unstable
+    // equilibrium, exact only while no round-off tilts it) then buckles.
+    if let Some(growth) = sim.settings.retry_dt_growth {
+        ws.converged_dt = if unconverged {
+            Some(dt)
+        } else {
+            ws.converged_dt.map(|cap| cap * growth)
+        };
     }
     integrate(&mut sim.state, dt)?;
     ws.times.integrate += lap(&mut clock);

@@ -58,6 +58,12 @@ pub struct CaseSection {
     /// Times a step is retried with half the dt before the run stops. Default: 4.
     #[serde(default = "default_retries")]
     pub max_step_retries: u32,
+    /// After a step whose contact solve converged only at a smaller dt, the next steps
+    /// start from that dt, grown by this factor (> 1) per step, instead of retrying
+    /// from the full dt each time. Default: none (off: the dt returns to its limit at
+    /// once, and steady scenes keep their regular steps).
+    #[serde(default)]
+    pub retry_dt_growth: Option<f64>,
     /// Write ParaView frames. Default: true.
     #[serde(default = "default_true")]
     pub vtk: bool,

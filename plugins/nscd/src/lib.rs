@@ -39,6 +39,13 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
             format!("must be in (0, 1], got {}", params.relaxation),
         ));
     }
+    let far_gap = params.far_gap.unwrap_or(f64::INFINITY);
+    if far_gap.is_nan() || far_gap < 0.0 {
+        return Err(InputError::at(
+            format!("{}.far_gap", setup.section),
+            format!("must be a non-negative length (m) or inf, got {far_gap}"),
+        ));
+    }
     if params.polish_interval == 0 {
         return Err(InputError::at(
             format!("{}.polish_interval", setup.section),
@@ -53,6 +60,7 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
         convergence: params.convergence,
         polish: params.polish,
         polish_interval: params.polish_interval,
+        far_gap,
     })))
 }
 

@@ -33,6 +33,12 @@ pub struct NscdParams {
     /// Default: 50.
     #[serde(default = "default_polish_interval")]
     pub polish_interval: u32,
+    /// A contact that starts the solve without impulse and whose gap at the end of the
+    /// step, at the velocities the solve starts from, exceeds this length (m) stays out
+    /// of the sweeps: it is checked when the worklist empties and taken in if it would
+    /// then close by more than the tolerance. Default: `inf` (every contact is swept).
+    #[serde(default)]
+    pub far_gap: Option<f64>,
 }
 
 /// When the active-set solve (`polish.rs`) is tried.
@@ -85,6 +91,7 @@ pub struct NscdSettings {
     pub convergence: Convergence,
     pub polish: Polish,
     pub polish_interval: u32,
+    pub far_gap: f64,
 }
 
 /// Default tolerance as a fraction of the smallest radius.

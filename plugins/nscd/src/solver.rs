@@ -49,6 +49,7 @@ pub struct Nscd {
     steps_to_polish: u32,
     worklist: Worklist,
     last_correction: Vec<f64>,
+    far: Vec<bool>,
     warm: WarmStart,
 }
 
@@ -137,6 +138,7 @@ impl Nscd {
             polished_solves: 0,
             worklist: Worklist::default(),
             last_correction: Vec::new(),
+            far: Vec::new(),
             warm: WarmStart::default(),
         }
     }
@@ -144,8 +146,9 @@ impl Nscd {
     /// Sweeps until no contact is listed or the iteration cap is reached; returns the
     /// number of sweeps, of updates, and whether it converged.
     fn iterate(&mut self, frictionless: bool) -> (u32, u64, bool) {
-        let count = self.set.len();
-        self.worklist.build(&self.set.contacts, self.bodies.len());
+        let far = &self.far;
+        self.worklist
+            .build(&self.set.contacts, self.bodies.len(), |k| !far[k]);
         let mut updates = 0u64;
         let mut next_polish = self.polish_wait;
         self.steps_to_polish = self.steps_to_polish.saturating_sub(1);
@@ -156,7 +159,6 @@ impl Nscd {
                 self.sweep_backward(frictionless)
             };
             updates += swept;
-            let local = self.settings.convergence == Convergence::Local;
             let due = sweep + 1 == next_polish;
             let polish = match self.settings.polish {
                 Polish::Off => false,
@@ -166,15 +168,15 @@ impl Nscd {
             if polish {
                 let solved = self.polish(frictionless);
                 self.record_polish(solved);
-                if solved || (!any && (local || self.verify(frictionless))) {
+                if solved || (!any && self.converged_at_empty_worklist(frictionless)) {
                     return (sweep + 1, updates, true);
                 }
                 if due {
                     next_polish = next_polish.saturating_add(self.polish_wait);
                 }
                 // Whatever the bodies now hold, every contact is solved again from it.
-                self.worklist.list_all(count);
-            } else if !any && (local || self.verify(frictionless)) {
+                self.worklist.list_all();
+            } else if !any && self.converged_at_empty_worklist(frictionless) {
                 return (sweep + 1, updates, true);
             }
         }
@@ -263,19 +265,73 @@ impl Nscd {
         candidate
     }
 
+    /// At an empty worklist: true if the solve has converged, otherwise the contacts to
+    /// solve again are listed.
+    fn converged_at_empty_worklist(&mut self, frictionless: bool) -> bool {
+        match self.settings.convergence {
+            Convergence::Local => !self.take_in_closing(frictionless),
+            Convergence::Verified => self.verify(frictionless),
+        }
+    }
+
+    /// Takes into the sweeps every far contact whose local solve would now correct more
+    /// than the tolerance; true if there was one.
+    fn take_in_closing(&mut self, frictionless: bool) -> bool {
+        let mut taken = false;
+        for (k, c) in self.set.contacts.iter().enumerate() {
+            if self.worklist.is_near(k) {
+                continue;
+            }
+            let (dpn, dpt) = local_solve(&self.bodies, c, self.settings.relaxation, frictionless);
+            if correction(c, dpn, dpt) > self.settings.tolerance {
+                self.worklist.take_in(k);
+                taken = true;
+            }
+        }
+        if taken {
+            self.worklist
+                .build_adjacency(&self.set.contacts, self.bodies.len());
+        }
+        taken
+    }
+
+    /// Contacts left out of the sweeps: no warm-start impulse, and a gap at the end of
+    /// the step, at the velocities the solve starts from, above `far_gap`.
+    fn mark_far(&mut self, dt: f64) {
+        let far_gap = self.settings.far_gap;
+        self.far.clear();
+        if far_gap == f64::INFINITY {
+            self.far.resize(self.set.len(), false);
+            return;
+        }
+        self.far.extend(self.set.contacts.iter().map(|c| {
+            let (u_n, _) = contact_velocity(&self.bodies, c);
+            c.normal_impulse == 0.0 && c.tangent_impulse == 0.0 && (u_n - c.bias_n) * dt > far_gap
+        }));
+    }
+
     /// Evaluates every contact's local correction at the final velocities (without
     /// applying it): the honest residual. Contacts above the tolerance are listed again.
     fn verify(&mut self, frictionless: bool) -> bool {
         let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
-        let mut converged = true;
+        let (mut converged, mut taken_in) = (true, false);
         for (k, c) in self.set.contacts.iter().enumerate() {
             let (dpn, dpt) = local_solve(&self.bodies, c, relaxation, frictionless);
             let residual = correction(c, dpn, dpt);
             self.last_correction[k] = residual;
             if residual > tolerance {
-                self.worklist.list(k);
+                if self.worklist.is_near(k) {
+                    self.worklist.list(k);
+                } else {
+                    self.worklist.take_in(k);
+                    taken_in = true;
+                }
                 converged = false;
             }
+        }
+        if taken_in {
+            self.worklist
+                .build_adjacency(&self.set.contacts, self.bodies.len());
         }
         converged
     }
@@ -328,9 +384,11 @@ impl ContactSolver for Nscd {
             self.last_correction.clear();
             self.last_correction.resize(count, f64::INFINITY);
             let frictionless = problem.materials.frictionless();
+            self.mark_far(problem.dt);
             let (sweeps, updates, converged) = self.iterate(frictionless);
-            if self.settings.convergence == Convergence::Local {
-                // The honest residual at the final velocities, whatever stopped the loop.
+            if self.settings.convergence == Convergence::Local || !converged {
+                // The honest residual at the final velocities, whatever stopped the loop
+                // (contacts left out of the sweeps included).
                 self.verify(frictionless);
             }
             report.updates = updates;

@@ -14,22 +14,57 @@ use crate::contacts::Contact;
 pub struct Worklist {
     /// Bit k of word k / 64: contact k is listed.
     listed: Vec<u64>,
-    /// The contacts of body b are `adjacent[first[b]..first[b + 1]]` (the static body
-    /// of the walls has none: it never moves, so it relists nothing).
+    /// Bit k: contact k takes part in the sweeps (a far contact is left out until the
+    /// check at convergence finds it closing, see `solver.rs`).
+    near: Vec<u64>,
+    /// The near contacts of body b are `adjacent[first[b]..first[b + 1]]` (the static
+    /// body of the walls has none: it never moves, so it relists nothing).
     first: Vec<u32>,
     adjacent: Vec<u32>,
 }
 
 const WORD: usize = u64::BITS as usize;
 
+#[inline(always)]
+fn is_set(bits: &[u64], k: usize) -> bool {
+    bits[k / WORD] & (1 << (k % WORD)) != 0
+}
+
 impl Worklist {
-    /// Builds the adjacency of `contacts` over `body_count` bodies, the last one static,
-    /// and lists every contact.
-    pub fn build(&mut self, contacts: &[Contact], body_count: usize) {
+    /// Takes the contacts for which `near` holds into the sweeps, builds their adjacency
+    /// over `body_count` bodies, the last one static, and lists them.
+    pub fn build(&mut self, contacts: &[Contact], body_count: usize, near: impl Fn(usize) -> bool) {
+        self.near.clear();
+        self.near.resize(contacts.len().div_ceil(WORD), 0);
+        for k in (0..contacts.len()).filter(|&k| near(k)) {
+            self.near[k / WORD] |= 1 << (k % WORD);
+        }
+        self.build_adjacency(contacts, body_count);
+        self.list_all();
+    }
+
+    pub fn is_near(&self, k: usize) -> bool {
+        is_set(&self.near, k)
+    }
+
+    /// Takes far contact `k` into the sweeps and lists it; `build_adjacency` must follow
+    /// before the next relisting.
+    pub fn take_in(&mut self, k: usize) {
+        self.near[k / WORD] |= 1 << (k % WORD);
+        self.list(k);
+    }
+
+    /// The near contacts of every body, from the near bits.
+    pub fn build_adjacency(&mut self, contacts: &[Contact], body_count: usize) {
         let static_body = body_count - 1;
+        let near = &self.near;
         self.first.clear();
         self.first.resize(body_count + 1, 0);
-        for c in contacts {
+        let near_contacts = contacts
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| is_set(near, k));
+        for (_, c) in near_contacts {
             self.first[c.i as usize + 1] += 1;
             if c.j as usize != static_body {
                 self.first[c.j as usize + 1] += 1;
@@ -41,7 +76,8 @@ impl Worklist {
         self.adjacent.clear();
         self.adjacent.resize(self.first[body_count] as usize, 0);
         // Filled from the back of each body's range, so `first[b]` ends where it began.
-        for (k, c) in contacts.iter().enumerate().rev() {
+        let near_rev = contacts.iter().enumerate().rev();
+        for (k, c) in near_rev.filter(|&(k, _)| is_set(near, k)) {
             for body in [c.i as usize, c.j as usize] {
                 if body != static_body {
                     self.first[body + 1] -= 1;
@@ -52,15 +88,11 @@ impl Worklist {
         // `first[b + 1]` now holds body b's start: shift back by one body.
         self.first.rotate_left(1);
         self.first[body_count] = self.adjacent.len() as u32;
-        self.list_all(contacts.len());
     }
 
-    pub fn list_all(&mut self, count: usize) {
-        self.listed.clear();
-        self.listed.resize(count.div_ceil(WORD), u64::MAX);
-        if !count.is_multiple_of(WORD) {
-            *self.listed.last_mut().expect("count > 0") = (1u64 << (count % WORD)) - 1;
-        }
+    /// Lists every near contact.
+    pub fn list_all(&mut self) {
+        self.listed.clone_from(&self.near);
     }
 
     #[inline(always)]
@@ -128,7 +160,7 @@ mod tests {
         // Bodies 0..3 are grains, 3 is static.
         let contacts = [contact(0, 1), contact(1, 2), contact(0, 3), contact(2, 3)];
         let mut w = Worklist::default();
-        w.build(&contacts, 4);
+        w.build(&contacts, 4, |_| true);
         let of = |b: usize| &w.adjacent[w.first[b] as usize..w.first[b + 1] as usize];
         assert_eq!(of(0), &[0, 2]);
         assert_eq!(of(1), &[0, 1]);
@@ -140,7 +172,7 @@ mod tests {
     fn scans_forward_and_backward_across_words() {
         let count = 200;
         let mut w = Worklist::default();
-        w.build(&vec![contact(0, 1); count], 3);
+        w.build(&vec![contact(0, 1); count], 3, |_| true);
         for k in 0..count {
             w.unlist(k);
         }
@@ -163,7 +195,7 @@ mod tests {
             k = c;
         }
         assert_eq!(backward, [199, 130, 64, 63, 0]);
-        w.list_all(count);
+        w.list_all();
         assert_eq!(w.next_from(199), Some(199));
         assert_eq!(w.next_from(200), None);
         assert_eq!(w.listed.iter().map(|b| b.count_ones()).sum::<u32>(), 200);

@@ -23,6 +23,7 @@ fn settings(polish: Polish) -> NscdSettings {
         convergence: Convergence::Verified,
         polish,
         polish_interval: 50,
+        far_gap: 0.0,
     }
 }
 

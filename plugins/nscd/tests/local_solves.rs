@@ -28,17 +28,32 @@ fn grains_of(specs: &[GrainSpec], materials: &mut Materials, inertia: InertiaMod
     grains
 }
 
-/// One solve to round-off (dt = 1 ms, alert distance 1 cm).
-fn solve(grains: &mut Grains, walls: &[Wall], materials: &Materials) -> ContactReport {
-    let mut solver = Nscd::new(NscdSettings {
+fn settings(convergence: Convergence, far_gap: f64) -> NscdSettings {
+    NscdSettings {
         tolerance: 1e-12,
         max_iterations: 100,
         relaxation: 1.0,
         warm_start: false,
-        convergence: Convergence::Verified,
+        convergence,
         polish: Polish::Off,
         polish_interval: 50,
-    });
+        far_gap,
+    }
+}
+
+/// One solve to round-off (dt = 1 ms, alert distance 1 cm).
+fn solve(grains: &mut Grains, walls: &[Wall], materials: &Materials) -> ContactReport {
+    let settings = settings(Convergence::Verified, f64::INFINITY);
+    solve_with(settings, grains, walls, materials)
+}
+
+fn solve_with(
+    settings: NscdSettings,
+    grains: &mut Grains,
+    walls: &[Wall],
+    materials: &Materials,
+) -> ContactReport {
+    let mut solver = Nscd::new(settings);
     let mut report = ContactReport::default();
     let problem = ContactProblem {
         grains,
@@ -84,6 +99,37 @@ fn moving_wall_drags_a_sticking_grain() {
     // The grain pushes the belt down and drags it back.
     let m = 1000.0 * std::f64::consts::PI * 1e-4;
     assert!((report.wall_impulse[0] - Vec2::new(-m * 0.1, -m * 0.1)).norm() < 1e-12);
+}
+
+/// A contact left out of the sweeps (no impulse, 2 mm end-of-step gap at the start,
+/// above `far_gap`) that an impact closes is taken in. Grain A hits B at 10 m/s and B
+/// is pushed 5 mm towards C in 1 ms: with equal masses, the least-energy solution
+/// keeps A with B (v_A = v_B) and closes B–C exactly (v_B − v_C = 2 mm / dt), so
+/// v_A = v_B = 4 and v_C = 2 m/s. Left out, C would stay at rest inside B.
+#[test]
+fn a_far_contact_closed_by_an_impact_is_taken_in() {
+    for convergence in [Convergence::Local, Convergence::Verified] {
+        for far_gap in [0.0, 1e-3, f64::INFINITY] {
+            let mut materials = Materials::default();
+            let specs = [
+                grain(Vec2::new(-0.02, 0.0), 0.01, Vec2::new(10.0, 0.0)),
+                grain(Vec2::new(0.0, 0.0), 0.01, Vec2::zeros()),
+                grain(Vec2::new(0.022, 0.0), 0.01, Vec2::zeros()),
+            ];
+            let mut grains = grains_of(&specs, &mut materials, InertiaModel::Disk);
+            materials.set_friction("grain", "grain", 0.5);
+            let settings = settings(convergence, far_gap);
+            solve_with(settings, &mut grains, &[], &materials);
+            let v: Vec<f64> = grains.velocity.iter().map(|v| v.x).collect();
+            let expected = [4.0, 4.0, 2.0];
+            for (k, (v, e)) in v.iter().zip(expected).enumerate() {
+                assert!(
+                    (v - e).abs() < 1e-8,
+                    "{convergence:?}, far_gap {far_gap}: grain {k} at {v} m/s, not {e}"
+                );
+            }
+        }
+    }
 }
 
 /// Two equal grains approaching head-on stop (perfectly inelastic), and a sliding
