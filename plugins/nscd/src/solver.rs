@@ -49,6 +49,9 @@ pub struct Nscd {
     steps_to_polish: u32,
     worklist: Worklist,
     last_correction: Vec<f64>,
+    /// Bodies whose velocity may have changed since the last `verify`: a contact between
+    /// two others keeps the residual that verification found.
+    moved: Vec<bool>,
     far: Vec<bool>,
     warm: WarmStart,
 }
@@ -138,6 +141,7 @@ impl Nscd {
             polished_solves: 0,
             worklist: Worklist::default(),
             last_correction: Vec::new(),
+            moved: Vec::new(),
             far: Vec::new(),
             warm: WarmStart::default(),
         }
@@ -192,6 +196,8 @@ impl Nscd {
         let c = &mut self.set.contacts[k];
         let (i, j) = (c.i as usize, c.j as usize);
         let correction = update(&mut self.bodies, c, self.settings.relaxation, frictionless);
+        self.moved[i] = true;
+        self.moved[j] = true;
         self.last_correction[k] = correction;
         let corrected = correction > self.settings.tolerance;
         if corrected {
@@ -257,9 +263,11 @@ impl Nscd {
             self.settings.tolerance,
             frictionless,
         );
+        self.moved.fill(true);
         if candidate && !self.verify(frictionless) {
             self.active_set
                 .restore(&mut self.set.contacts, &mut self.bodies, &self.free_bodies);
+            self.moved.fill(true);
             return false;
         }
         candidate
@@ -316,8 +324,15 @@ impl Nscd {
         let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
         let (mut converged, mut taken_in) = (true, false);
         for (k, c) in self.set.contacts.iter().enumerate() {
-            let (dpn, dpt) = local_solve(&self.bodies, c, relaxation, frictionless);
-            let residual = correction(c, dpn, dpt);
+            // Where neither body moved, the local solve is the last verification's: the
+            // same bits, so its residual stands (a sweep update that moved nothing
+            // corrected 0, which is then also the residual).
+            let residual = if self.moved[c.i as usize] || self.moved[c.j as usize] {
+                let (dpn, dpt) = local_solve(&self.bodies, c, relaxation, frictionless);
+                correction(c, dpn, dpt)
+            } else {
+                self.last_correction[k]
+            };
             self.last_correction[k] = residual;
             if residual > tolerance {
                 if self.worklist.is_near(k) {
@@ -333,6 +348,7 @@ impl Nscd {
             self.worklist
                 .build_adjacency(&self.set.contacts, self.bodies.len());
         }
+        self.moved.fill(false);
         converged
     }
 
@@ -383,6 +399,8 @@ impl ContactSolver for Nscd {
             }
             self.last_correction.clear();
             self.last_correction.resize(count, f64::INFINITY);
+            self.moved.clear();
+            self.moved.resize(self.bodies.len(), true);
             let frictionless = problem.materials.frictionless();
             self.mark_far(problem.dt);
             let (sweeps, updates, converged) = self.iterate(frictionless);
