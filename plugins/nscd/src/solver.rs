@@ -52,7 +52,6 @@ pub struct Nscd {
     /// Bodies whose velocity may have changed since the last `verify`: a contact between
     /// two others keeps the residual that verification found.
     moved: Vec<bool>,
-    far: Vec<bool>,
     warm: WarmStart,
 }
 
@@ -142,17 +141,27 @@ impl Nscd {
             worklist: Worklist::default(),
             last_correction: Vec::new(),
             moved: Vec::new(),
-            far: Vec::new(),
             warm: WarmStart::default(),
         }
     }
 
     /// Sweeps until no contact is listed or the iteration cap is reached; returns the
     /// number of sweeps, of updates, and whether it converged.
-    fn iterate(&mut self, frictionless: bool) -> (u32, u64, bool) {
-        let far = &self.far;
-        self.worklist
-            .build(&self.set.contacts, self.bodies.len(), |k| !far[k]);
+    fn iterate(&mut self, frictionless: bool, dt: f64) -> (u32, u64, bool) {
+        let (contacts, bodies) = (&self.set.contacts, &self.bodies);
+        let far_gap = self.settings.far_gap;
+        // Far: no warm-start impulse, and a gap at the end of the step, at the velocities
+        // the solve starts from, above `far_gap`.
+        let near = |k: usize| {
+            let c = &contacts[k];
+            let far = || {
+                c.normal_impulse == 0.0
+                    && c.tangent_impulse == 0.0
+                    && (contact_velocity(bodies, c).0 - c.bias_n) * dt > far_gap
+            };
+            far_gap == f64::INFINITY || !far()
+        };
+        self.worklist.build(contacts, bodies.len(), near);
         let mut updates = 0u64;
         let mut next_polish = self.polish_wait;
         self.steps_to_polish = self.steps_to_polish.saturating_sub(1);
@@ -296,33 +305,15 @@ impl Nscd {
                 taken = true;
             }
         }
-        if taken {
-            self.worklist
-                .build_adjacency(&self.set.contacts, self.bodies.len());
-        }
+        self.worklist.refresh_adjacency(&self.set.contacts);
         taken
-    }
-
-    /// Contacts left out of the sweeps: no warm-start impulse, and a gap at the end of
-    /// the step, at the velocities the solve starts from, above `far_gap`.
-    fn mark_far(&mut self, dt: f64) {
-        let far_gap = self.settings.far_gap;
-        self.far.clear();
-        if far_gap == f64::INFINITY {
-            self.far.resize(self.set.len(), false);
-            return;
-        }
-        self.far.extend(self.set.contacts.iter().map(|c| {
-            let (u_n, _) = contact_velocity(&self.bodies, c);
-            c.normal_impulse == 0.0 && c.tangent_impulse == 0.0 && (u_n - c.bias_n) * dt > far_gap
-        }));
     }
 
     /// Evaluates every contact's local correction at the final velocities (without
     /// applying it): the honest residual. Contacts above the tolerance are listed again.
     fn verify(&mut self, frictionless: bool) -> bool {
         let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
-        let (mut converged, mut taken_in) = (true, false);
+        let mut converged = true;
         for (k, c) in self.set.contacts.iter().enumerate() {
             // Where neither body moved, the local solve is the last verification's: the
             // same bits, so its residual stands (a sweep update that moved nothing
@@ -335,19 +326,11 @@ impl Nscd {
             };
             self.last_correction[k] = residual;
             if residual > tolerance {
-                if self.worklist.is_near(k) {
-                    self.worklist.list(k);
-                } else {
-                    self.worklist.take_in(k);
-                    taken_in = true;
-                }
+                self.worklist.take_in(k);
                 converged = false;
             }
         }
-        if taken_in {
-            self.worklist
-                .build_adjacency(&self.set.contacts, self.bodies.len());
-        }
+        self.worklist.refresh_adjacency(&self.set.contacts);
         self.moved.fill(false);
         converged
     }
@@ -402,8 +385,7 @@ impl ContactSolver for Nscd {
             self.moved.clear();
             self.moved.resize(self.bodies.len(), true);
             let frictionless = problem.materials.frictionless();
-            self.mark_far(problem.dt);
-            let (sweeps, updates, converged) = self.iterate(frictionless);
+            let (sweeps, updates, converged) = self.iterate(frictionless, problem.dt);
             if self.settings.convergence == Convergence::Local || !converged {
                 // The honest residual at the final velocities, whatever stopped the loop
                 // (contacts left out of the sweeps included).

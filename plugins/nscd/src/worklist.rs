@@ -21,6 +21,9 @@ pub struct Worklist {
     /// body of the walls has none: it never moves, so it relists nothing).
     first: Vec<u32>,
     adjacent: Vec<u32>,
+    body_count: usize,
+    /// A far contact was taken in since the adjacency was built.
+    adjacency_stale: bool,
 }
 
 const WORD: usize = u64::BITS as usize;
@@ -39,7 +42,8 @@ impl Worklist {
         for k in (0..contacts.len()).filter(|&k| near(k)) {
             self.near[k / WORD] |= 1 << (k % WORD);
         }
-        self.build_adjacency(contacts, body_count);
+        self.body_count = body_count;
+        self.build_adjacency(contacts);
         self.list_all();
     }
 
@@ -47,15 +51,25 @@ impl Worklist {
         is_set(&self.near, k)
     }
 
-    /// Takes far contact `k` into the sweeps and lists it; `build_adjacency` must follow
-    /// before the next relisting.
+    /// Lists contact `k`, taking it into the sweeps if it was far; `refresh_adjacency`
+    /// must follow before the next relisting.
     pub fn take_in(&mut self, k: usize) {
+        self.adjacency_stale |= !self.is_near(k);
         self.near[k / WORD] |= 1 << (k % WORD);
         self.list(k);
     }
 
+    /// Rebuilds the adjacency if a far contact was taken in since it was built.
+    pub fn refresh_adjacency(&mut self, contacts: &[Contact]) {
+        if self.adjacency_stale {
+            self.build_adjacency(contacts);
+        }
+    }
+
     /// The near contacts of every body, from the near bits.
-    pub fn build_adjacency(&mut self, contacts: &[Contact], body_count: usize) {
+    fn build_adjacency(&mut self, contacts: &[Contact]) {
+        self.adjacency_stale = false;
+        let body_count = self.body_count;
         let static_body = body_count - 1;
         let near = &self.near;
         self.first.clear();
