@@ -216,22 +216,23 @@ fn check_energy(name: &str, run: &Outcome, expect: &Expect, tolerance: f64) {
     }
 }
 
-/// Net force of the grains on all walls, averaged over the rows with t > `from`.
+/// Net force of the grains on all walls, averaged over the rows whose output interval
+/// lies after `from`. (A row holds the mean force since the previous row: the row at
+/// t = from + round-off covers the interval before `from`, when the bed may still move.)
 fn mean_wall_force(run: &Outcome, from: f64) -> [f64; 2] {
     let times = run.series.numbers("t");
+    let after = |k: usize| k > 0 && times[k - 1] >= from - 1e-9;
     let mut sum = [0.0, 0.0];
     for wall in &run.sim.state.walls {
         for (axis, total) in ["fx", "fy"].iter().zip(sum.iter_mut()) {
             let forces = run.series.numbers(&format!("wall.{}.{axis}", wall.name));
-            *total += forces
-                .iter()
-                .zip(&times)
-                .filter(|(_, t)| **t > from)
-                .map(|(f, _)| f)
+            *total += (0..forces.len())
+                .filter(|&k| after(k))
+                .map(|k| forces[k])
                 .sum::<f64>();
         }
     }
-    let rows = times.iter().filter(|t| **t > from).count();
+    let rows = (0..times.len()).filter(|&k| after(k)).count();
     [sum[0] / rows as f64, sum[1] / rows as f64]
 }
 

@@ -48,6 +48,8 @@ impl CellGrid {
             // One cell holds everything: no pairs, and `cell_of` stays valid.
             self.cell_of.clear();
             self.cell_of.resize(position.len(), 0);
+            self.cell_start.clear();
+            self.cell_start.resize(2, 0);
             return;
         }
         let mut lo = Vec2::repeat(f64::INFINITY);
@@ -134,6 +136,11 @@ impl CellGrid {
     /// an order along which Gauss–Seidel sweeps follow the load path of gravity.
     pub fn cell_of(&self, i: usize) -> u32 {
         self.cell_of[i]
+    }
+
+    /// The number of cells of the last `close_pairs` call: `cell_of` is below it.
+    pub fn cell_count(&self) -> usize {
+        self.cell_start.len().saturating_sub(1)
     }
 
     fn range(&self, cell: usize) -> std::ops::Range<usize> {

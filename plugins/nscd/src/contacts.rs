@@ -8,6 +8,8 @@ use sablier_framework::model::{
     CircleSide, Grains, Materials, Wall, WallProximity, WallShape, perp,
 };
 
+use crate::grouping;
+
 /// Marks a wall contact's key; wall keys sort after every grain–grain key.
 pub const WALL_FLAG: u64 = 1 << 63;
 
@@ -54,8 +56,11 @@ pub struct ContactSet {
     pub key: Vec<u64>,
     pub pairs: Vec<(u32, u32)>,
     pub grid: CellGrid,
-    order: Vec<(u64, u64, u32)>,
+    /// Counting-sort buffers of `sort_spatially`.
+    cell_start: Vec<u32>,
+    order: Vec<u32>,
     scratch: Vec<Contact>,
+    scratch_key: Vec<u64>,
 }
 
 /// Loads the grains into solver bodies, plus the static body of the walls.
@@ -114,8 +119,8 @@ impl ContactSet {
     }
 
     /// Detects every grain–grain and grain–wall pair within the alert distance, ordered
-    /// by the cell of grain i (rows going up) then by key: deterministic, cache
-    /// friendly, and sweeps that run along gravity's load path.
+    /// by the cell of grain i (rows going up): deterministic, cache friendly, and sweeps
+    /// that run along gravity's load path.
     pub fn detect(
         &mut self,
         grains: &Grains,
@@ -135,7 +140,6 @@ impl ContactSet {
             alert,
             &mut pairs,
         );
-        pairs.sort_unstable();
         let static_body = (bodies.len() - 1) as u32;
         for &(a, b) in &pairs {
             let (i, j) = (a as usize, b as usize);
@@ -201,24 +205,26 @@ impl ContactSet {
         self.sort_spatially();
     }
 
+    /// Orders the contacts by the cell of grain i, rows going up: a stable counting sort,
+    /// so within a cell they keep the order of detection (the grid's, then the walls').
     fn sort_spatially(&mut self) {
-        let mut order = std::mem::take(&mut self.order);
-        order.clear();
-        order.extend(
-            self.contacts
-                .iter()
-                .zip(&self.key)
-                .enumerate()
-                .map(|(k, (c, &key))| (self.grid.cell_of(c.i as usize) as u64, key, k as u32)),
+        let (contacts, grid) = (&self.contacts, &self.grid);
+        let cell = |k: usize| grid.cell_of(contacts[k].i as usize) as usize;
+        grouping::group(
+            contacts.len(),
+            grid.cell_count(),
+            cell,
+            &mut self.cell_start,
+            &mut self.order,
         );
-        order.sort_unstable();
         self.scratch.clear();
         self.scratch
-            .extend(order.iter().map(|&(_, _, k)| self.contacts[k as usize]));
+            .extend(self.order.iter().map(|&k| self.contacts[k as usize]));
         std::mem::swap(&mut self.contacts, &mut self.scratch);
-        self.key.clear();
-        self.key.extend(order.iter().map(|&(_, key, _)| key));
-        self.order = order;
+        self.scratch_key.clear();
+        self.scratch_key
+            .extend(self.order.iter().map(|&k| self.key[k as usize]));
+        std::mem::swap(&mut self.key, &mut self.scratch_key);
     }
 
     #[allow(clippy::too_many_arguments)]

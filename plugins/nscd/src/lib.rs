@@ -2,6 +2,7 @@
 //! contacts solved by worklist Gauss–Seidel on the impulses (seed, Algorithm 1).
 
 mod contacts;
+mod grouping;
 mod params;
 mod polish;
 mod solver;

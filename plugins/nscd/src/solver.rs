@@ -398,7 +398,7 @@ impl ContactSolver for Nscd {
         }
         self.finish(grains, report);
         if self.settings.warm_start {
-            self.warm.store(&self.set, problem.dt);
+            self.warm.store(&self.set, problem.dt, grains.len());
         }
     }
 

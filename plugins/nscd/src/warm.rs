@@ -2,11 +2,24 @@
 //! key. Persistent contacts carry forces, so impulses scale with dt.
 
 use crate::contacts::ContactSet;
+use crate::grouping;
 
+/// A contact's impulses, kept by key.
+#[derive(Clone, Copy, Default)]
+struct Kept {
+    key: u64,
+    normal_impulse: f64,
+    tangent_impulse: f64,
+}
+
+/// The impulses of one solve, grouped by grain i: grain i's are
+/// `kept[first[i]..first[i + 1]]`, so a new contact is matched among a handful.
 #[derive(Default)]
 struct Impulses {
-    /// (key, normal impulse, tangential impulse), sorted by key.
-    by_key: Vec<(u64, f64, f64)>,
+    first: Vec<u32>,
+    kept: Vec<Kept>,
+    /// The counting sort's permutation.
+    order: Vec<u32>,
     dt: f64,
 }
 
@@ -20,16 +33,20 @@ pub struct WarmStart {
 }
 
 impl WarmStart {
-    pub fn store(&mut self, set: &ContactSet, dt: f64) {
+    /// Keeps the impulses of `set`, whose grains are below `grain_count`.
+    pub fn store(&mut self, set: &ContactSet, dt: f64, grain_count: usize) {
         let p = &mut self.pending;
-        p.by_key.clear();
-        p.by_key.extend(
-            set.key
-                .iter()
-                .zip(&set.contacts)
-                .map(|(&key, c)| (key, c.normal_impulse, c.tangent_impulse)),
-        );
-        p.by_key.sort_unstable_by_key(|entry| entry.0);
+        let grain = |k: usize| set.contacts[k].i as usize;
+        grouping::group(set.len(), grain_count, grain, &mut p.first, &mut p.order);
+        p.kept.clear();
+        p.kept.extend(p.order.iter().map(|&k| {
+            let c = &set.contacts[k as usize];
+            Kept {
+                key: set.key[k as usize],
+                normal_impulse: c.normal_impulse,
+                tangent_impulse: c.tangent_impulse,
+            }
+        }));
         p.dt = dt;
         self.pending_valid = true;
     }
@@ -48,14 +65,19 @@ impl WarmStart {
             self.pending_valid = false;
         }
         let old = &self.start;
-        if old.by_key.is_empty() || old.dt <= 0.0 {
+        if old.kept.is_empty() || old.dt <= 0.0 {
             return;
         }
         let scale = dt / old.dt;
         for (contact, &key) in set.contacts.iter_mut().zip(&set.key) {
-            if let Ok(a) = old.by_key.binary_search_by_key(&key, |entry| entry.0) {
-                contact.normal_impulse = scale * old.by_key[a].1;
-                contact.tangent_impulse = scale * old.by_key[a].2;
+            let i = contact.i as usize;
+            let Some(range) = old.first.get(i..i + 2) else {
+                continue;
+            };
+            let of_grain = &old.kept[range[0] as usize..range[1] as usize];
+            if let Some(kept) = of_grain.iter().find(|kept| kept.key == key) {
+                contact.normal_impulse = scale * kept.normal_impulse;
+                contact.tangent_impulse = scale * kept.tangent_impulse;
             }
         }
     }
