@@ -132,8 +132,13 @@ impl ActiveSetSolve {
         self.state.extend(contacts.iter().map(|c| {
             let (u_n, _) = contact_velocity(bodies, c);
             let dt = c.wnn_dt * c.inv_wnn;
-            let closing = (c.bias_n - u_n) * dt > SLACK_FRACTION * tolerance;
-            if c.normal_impulse <= 0.0 && !closing {
+            let slack = SLACK_FRACTION * tolerance;
+            let closing = (c.bias_n - u_n) * dt > slack;
+            // An impulse that moves the contact by less than the slack over the step is
+            // round-off left by Gauss–Seidel (1e-16 on a wall it never needed): taking
+            // it as closed would add a redundant, singular constraint.
+            let carrying = c.normal_impulse * c.wnn_dt > slack;
+            if !carrying && !closing {
                 State::Open
             } else if closed(c, frictionless) == State::Stick
                 && c.tangent_impulse.abs() >= c.mu * c.normal_impulse.max(0.0)
@@ -245,12 +250,19 @@ fn closed(c: &Contact, frictionless: bool) -> State {
     }
 }
 
-/// Removes the round-off that may leave an impulse just outside its cone.
+/// Removes the round-off that may leave an impulse just outside its cone, and the
+/// tangential round-off of the sparse LU (1e-42 N s under 3e-2 N s of normal impulse, in
+/// a column where nothing pushes sideways): below machine epsilon relative to the
+/// normal impulse a double-precision solve resolves nothing, and kept it seeds a
+/// sideways motion that an unstable packing (a column of grains) amplifies.
 fn clamp_to_laws(contacts: &mut [Contact]) {
     for c in contacts {
         c.normal_impulse = c.normal_impulse.max(0.0);
         let bound = c.mu * c.normal_impulse;
         c.tangent_impulse = c.tangent_impulse.clamp(-bound, bound);
+        if c.tangent_impulse.abs() <= f64::EPSILON * c.normal_impulse {
+            c.tangent_impulse = 0.0;
+        }
     }
 }
 

@@ -24,7 +24,7 @@ use crate::contacts::{Contact, ContactSet, SolverBody, WALL_FLAG, load_bodies, s
 use crate::params::{Convergence, NscdSettings, Polish};
 use crate::polish::ActiveSetSolve;
 use crate::warm::WarmStart;
-use crate::worklist::Worklist;
+use crate::worklist::{WORD, Worklist};
 
 /// The longest wait between polishes, in polish intervals.
 const MAX_POLISH_BACKOFF: u32 = 16;
@@ -55,16 +55,20 @@ pub struct Nscd {
     warm: WarmStart,
 }
 
-/// Applies the impulse change (Δp_n, Δp_t) of `c` to its two bodies.
+/// Applies the impulse change (Δp_n, Δp_t) of `c` to its two bodies. The normal part is
+/// applied first: Δp_n is known before Δp_t, whose Coulomb bound waits on it, so in a
+/// chain of updates that share a body the last operations after Δp_t are few.
 #[inline(always)]
 pub(crate) fn apply(bodies: &mut [SolverBody], c: &Contact, dpn: f64, dpt: f64) {
-    let impulse = dpn * c.normal + dpt * perp(c.normal);
+    let (normal, tangent) = (c.normal, perp(c.normal));
     let (i, j) = (c.i as usize, c.j as usize);
     let bi = &mut bodies[i];
-    bi.velocity -= bi.inv_mass * impulse;
+    let (normal_i, tangent_i) = (bi.inv_mass * normal, bi.inv_mass * tangent);
+    bi.velocity = bi.velocity - dpn * normal_i - dpt * tangent_i;
     bi.omega -= bi.radius_inv_inertia * dpt;
     let bj = &mut bodies[j];
-    bj.velocity += bj.inv_mass * impulse;
+    let (normal_j, tangent_j) = (bj.inv_mass * normal, bj.inv_mass * tangent);
+    bj.velocity = bj.velocity + dpn * normal_j + dpt * tangent_j;
     bj.omega -= bj.radius_inv_inertia * dpt;
 }
 
@@ -91,6 +95,12 @@ pub(crate) fn contact_velocity(bodies: &[SolverBody], c: &Contact) -> (f64, f64)
 
 /// The local solution of `c` given the current body velocities: the impulse changes
 /// (Δp_n, Δp_t) that satisfy its constraint and Coulomb's law, others held fixed.
+///
+/// The terms are grouped so that what depends only on the contact (its impulses, biases
+/// and scaled directions) is computed apart from the body velocities: in a chain of
+/// updates that share a body, only the velocity terms wait on the previous update.
+///   p_n ← max(0, (p_n + b_n / W_nn) − (v_j − v_i)·(n / W_nn))
+///   p_t ← proj(p_t − b_t / W_tt − (v_j − v_i)·(t / W_tt) + (ω_i r_i + ω_j r_j) / W_tt)
 #[inline(always)]
 fn local_solve(
     bodies: &[SolverBody],
@@ -98,15 +108,23 @@ fn local_solve(
     relaxation: f64,
     frictionless: bool,
 ) -> (f64, f64) {
-    let (u_n, u_t) = contact_velocity(bodies, c);
-    let pn = (c.normal_impulse - (u_n - c.bias_n) * c.inv_wnn).max(0.0);
+    let (bi, bj) = (&bodies[c.i as usize], &bodies[c.j as usize]);
+    let relative = bj.velocity - bi.velocity;
+    let normal_trial = c.normal_impulse + c.bias_n * c.inv_wnn;
+    let pn = (normal_trial - relative.dot(&(c.inv_wnn * c.normal))).max(0.0);
     let dpn = pn - c.normal_impulse;
     if frictionless {
         return (dpn, 0.0);
     }
     let pt_old = c.tangent_impulse;
+    let tangent_trial = pt_old - c.bias_t * c.inv_wtt;
+    let spin = (bi.omega * bi.radius + bj.omega * bj.radius) * c.inv_wtt;
+    let sliding = relative.dot(&(c.inv_wtt * perp(c.normal)));
     let bound = c.mu * pn;
-    let projected = (pt_old - u_t * c.inv_wtt).clamp(-bound, bound);
+    let projected = (tangent_trial - sliding + spin).clamp(-bound, bound);
+    if relaxation == 1.0 {
+        return (dpn, projected - pt_old);
+    }
     let pt = (pt_old + relaxation * (projected - pt_old)).clamp(-bound, bound);
     (dpn, pt - pt_old)
 }
@@ -209,34 +227,46 @@ impl Nscd {
         self.moved[j] = true;
         self.last_correction[k] = correction;
         let corrected = correction > self.settings.tolerance;
-        if corrected {
-            self.worklist.list_contacts_of(i);
-            if j != self.bodies.len() - 1 {
-                self.worklist.list_contacts_of(j);
-            }
-        }
+        self.worklist.relist_neighbours(k, i, j, corrected);
         corrected
     }
 
     /// One sweep over the listed contacts in the set's order; returns whether any
-    /// correction exceeded the tolerance, and the number of updates.
+    /// correction exceeded the tolerance, and the number of updates. Each word of the
+    /// worklist is read once and its contacts solved from that copy, so which contact
+    /// comes next does not wait on the relisting; the word is read again when the copy
+    /// runs out, for contacts relisted ahead of the sweep.
     fn sweep_forward(&mut self, frictionless: bool) -> (bool, u64) {
-        let (mut any, mut updates, mut from) = (false, 0, 0);
-        while let Some(k) = self.worklist.next_from(from) {
-            any |= self.solve_listed(k, frictionless);
-            updates += 1;
-            from = k + 1;
+        let (mut any, mut updates) = (false, 0);
+        for word in 0..self.worklist.words() {
+            let mut pending = self.worklist.word(word);
+            while pending != 0 {
+                let bit = pending.trailing_zeros() as usize;
+                pending &= pending - 1;
+                any |= self.solve_listed(word * WORD + bit, frictionless);
+                updates += 1;
+                if pending == 0 && bit + 1 < WORD {
+                    pending = self.worklist.word(word) & (u64::MAX << (bit + 1));
+                }
+            }
         }
         (any, updates)
     }
 
     /// As `sweep_forward`, in the reverse order (symmetric Gauss–Seidel).
     fn sweep_backward(&mut self, frictionless: bool) -> (bool, u64) {
-        let (mut any, mut updates, mut before) = (false, 0, self.set.len());
-        while let Some(k) = self.worklist.previous_before(before) {
-            any |= self.solve_listed(k, frictionless);
-            updates += 1;
-            before = k;
+        let (mut any, mut updates) = (false, 0);
+        for word in (0..self.worklist.words()).rev() {
+            let mut pending = self.worklist.word(word);
+            while pending != 0 {
+                let bit = WORD - 1 - pending.leading_zeros() as usize;
+                pending &= !(1 << bit);
+                any |= self.solve_listed(word * WORD + bit, frictionless);
+                updates += 1;
+                if pending == 0 && bit > 0 {
+                    pending = self.worklist.word(word) & (u64::MAX >> (WORD - bit));
+                }
+            }
         }
         (any, updates)
     }

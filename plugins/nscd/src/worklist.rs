@@ -4,9 +4,11 @@
 //! included) corrected the relative displacement by more than the tolerance since it was
 //! last solved. The listed contacts are bits in contact order, so a sweep visits only
 //! them, in the set's (spatial) order, forward or backward, without touching the others;
-//! the contacts of each grain come from an adjacency built once per solve. (Testing every
-//! contact at every sweep instead was 20 % slower on a resting pile, where few contacts
-//! stay listed; on the `2d_mill` drum the two are level.)
+//! the contacts of each grain come from an adjacency built once per solve, and each
+//! contact's neighbours are kept as bit masks over a few words, so that relisting them
+//! costs no branch. (Testing every contact at every sweep instead was 20 % slower on a
+//! resting pile, where few contacts stay listed; on the `2d_mill` drum the two are
+//! level.)
 
 use crate::contacts::Contact;
 
@@ -21,12 +23,30 @@ pub struct Worklist {
     /// body of the walls has none: it never moves, so it relists nothing).
     first: Vec<u32>,
     adjacent: Vec<u32>,
+    /// Per near contact, the contacts that share a grain with it (itself included) as
+    /// bits of a few consecutive words: relisting them is a fixed number of masked ORs,
+    /// with no loop and no branch on whether the update corrected enough.
+    neighbourhood: Vec<Neighbourhood>,
     body_count: usize,
     /// A far contact was taken in since the adjacency was built.
     adjacency_stale: bool,
 }
 
-const WORD: usize = u64::BITS as usize;
+pub const WORD: usize = u64::BITS as usize;
+
+/// Words of a neighbourhood: contacts are ordered by cell, so the contacts of two
+/// touching grains lie within about two rows of cells of each other.
+const SPAN: usize = 4;
+
+/// The contacts sharing a grain with one contact: bit b of `masks[w]` is contact
+/// (`first_word` + w) · 64 + b. A contact with a neighbour beyond the span `spills` and
+/// is relisted through the adjacency instead.
+#[derive(Clone, Copy, Default)]
+struct Neighbourhood {
+    first_word: u32,
+    spills: bool,
+    masks: [u64; SPAN],
+}
 
 #[inline(always)]
 fn is_set(bits: &[u64], k: usize) -> bool {
@@ -102,11 +122,86 @@ impl Worklist {
         // `first[b + 1]` now holds body b's start: shift back by one body.
         self.first.rotate_left(1);
         self.first[body_count] = self.adjacent.len() as u32;
+        self.build_neighbourhoods(contacts);
+    }
+
+    /// The neighbourhood of every near contact, from the adjacency.
+    fn build_neighbourhoods(&mut self, contacts: &[Contact]) {
+        let static_body = self.body_count - 1;
+        self.neighbourhood.clear();
+        self.neighbourhood
+            .resize(contacts.len(), Neighbourhood::default());
+        for (k, c) in contacts.iter().enumerate() {
+            if !is_set(&self.near, k) {
+                continue;
+            }
+            let of = |b: usize| {
+                let range = if b == static_body {
+                    0..0
+                } else {
+                    self.first[b] as usize..self.first[b + 1] as usize
+                };
+                self.adjacent[range].iter().map(|&n| n as usize / WORD)
+            };
+            let lowest = of(c.i as usize).chain(of(c.j as usize)).min();
+            let first_word = lowest.unwrap_or(k / WORD);
+            let mut hood = Neighbourhood {
+                first_word: first_word as u32,
+                ..Neighbourhood::default()
+            };
+            for b in [c.i as usize, c.j as usize] {
+                if b == static_body {
+                    continue;
+                }
+                for &n in &self.adjacent[self.first[b] as usize..self.first[b + 1] as usize] {
+                    let word = n as usize / WORD - first_word;
+                    match hood.masks.get_mut(word) {
+                        Some(mask) => *mask |= 1 << (n as usize % WORD),
+                        None => hood.spills = true,
+                    }
+                }
+            }
+            self.neighbourhood[k] = hood;
+        }
     }
 
     /// Lists every near contact.
     pub fn list_all(&mut self) {
         self.listed.clone_from(&self.near);
+        // Room for the last neighbourhoods' spans; these words stay empty.
+        self.listed.resize(self.near.len() + SPAN, 0);
+    }
+
+    /// The number of words that hold contacts.
+    pub fn words(&self) -> usize {
+        self.near.len()
+    }
+
+    /// The listed contacts of word `w`, as bits.
+    #[inline(always)]
+    pub fn word(&self, w: usize) -> u64 {
+        self.listed[w]
+    }
+
+    /// Lists every contact that shares a grain with near contact `k` (its neighbourhood)
+    /// if `corrected`.
+    #[inline(always)]
+    pub fn relist_neighbours(&mut self, k: usize, i: usize, j: usize, corrected: bool) {
+        let hood = self.neighbourhood[k];
+        if hood.spills {
+            if corrected {
+                self.list_contacts_of(i);
+                if j + 1 != self.body_count {
+                    self.list_contacts_of(j);
+                }
+            }
+            return;
+        }
+        let select = 0u64.wrapping_sub(corrected as u64);
+        let first = hood.first_word as usize;
+        for (word, mask) in self.listed[first..first + SPAN].iter_mut().zip(hood.masks) {
+            *word |= mask & select;
+        }
     }
 
     #[inline(always)]
@@ -126,34 +221,6 @@ impl Worklist {
         for a in start..end {
             self.list(self.adjacent[a] as usize);
         }
-    }
-
-    /// The first listed contact at or after `k`.
-    #[inline(always)]
-    pub fn next_from(&self, k: usize) -> Option<usize> {
-        let mut word = k / WORD;
-        let mut bits = *self.listed.get(word)? & (u64::MAX << (k % WORD));
-        while bits == 0 {
-            word += 1;
-            bits = *self.listed.get(word)?;
-        }
-        Some(word * WORD + bits.trailing_zeros() as usize)
-    }
-
-    /// The last listed contact before `k`.
-    #[inline(always)]
-    pub fn previous_before(&self, k: usize) -> Option<usize> {
-        if k == 0 {
-            return None;
-        }
-        let last = k - 1;
-        let mut word = last / WORD;
-        let mut bits = self.listed[word] & (u64::MAX >> (WORD - 1 - last % WORD));
-        while bits == 0 {
-            word = word.checked_sub(1)?;
-            bits = self.listed[word];
-        }
-        Some(word * WORD + (WORD - 1 - bits.leading_zeros() as usize))
     }
 }
 
@@ -182,36 +249,44 @@ mod tests {
         assert!(of(3).is_empty());
     }
 
+    /// The listed contacts, in order.
+    fn listed(w: &Worklist) -> Vec<usize> {
+        (0..w.words() * WORD)
+            .filter(|&k| w.word(k / WORD) & (1 << (k % WORD)) != 0)
+            .collect()
+    }
+
     #[test]
-    fn scans_forward_and_backward_across_words() {
-        let count = 200;
+    fn relists_the_contacts_of_both_grains_within_and_beyond_the_span() {
+        // Grains 0..1000, body 1000 static. Contact 399 shares grain 1 with contact 0,
+        // six words away: the neighbourhoods of contacts 0 and 1 spill, that of 2 fits.
+        let static_body = 1000;
+        let mut contacts: Vec<Contact> =
+            (0..400).map(|k| contact(2 * k + 10, 2 * k + 11)).collect();
+        contacts[0] = contact(0, 1);
+        contacts[1] = contact(1, 2);
+        contacts[2] = contact(0, static_body);
+        contacts[399] = contact(1, 3);
         let mut w = Worklist::default();
-        w.build(&vec![contact(0, 1); count], 3, |_| true);
-        for k in 0..count {
-            w.unlist(k);
+        w.build(&contacts, static_body as usize + 1, |_| true);
+        assert!(w.neighbourhood[0].spills && !w.neighbourhood[2].spills);
+        let cases = [
+            (0, vec![0, 1, 2, 399]),
+            (1, vec![0, 1, 399]),
+            (2, vec![0, 2]),
+            (5, vec![5]),
+        ];
+        for (k, expected) in cases {
+            let (i, j) = (contacts[k].i as usize, contacts[k].j as usize);
+            for k in 0..contacts.len() {
+                w.unlist(k);
+            }
+            w.relist_neighbours(k, i, j, false);
+            assert!(listed(&w).is_empty(), "contact {k}: nothing relisted");
+            w.relist_neighbours(k, i, j, true);
+            assert_eq!(listed(&w), expected, "contact {k}");
         }
-        assert_eq!(w.next_from(0), None);
-        assert_eq!(w.previous_before(count), None);
-        for k in [0, 63, 64, 130, 199] {
-            w.list(k);
-        }
-        let mut forward = Vec::new();
-        let mut k = 0;
-        while let Some(c) = w.next_from(k) {
-            forward.push(c);
-            k = c + 1;
-        }
-        assert_eq!(forward, [0, 63, 64, 130, 199]);
-        let mut backward = Vec::new();
-        let mut k = count;
-        while let Some(c) = w.previous_before(k) {
-            backward.push(c);
-            k = c;
-        }
-        assert_eq!(backward, [199, 130, 64, 63, 0]);
         w.list_all();
-        assert_eq!(w.next_from(199), Some(199));
-        assert_eq!(w.next_from(200), None);
-        assert_eq!(w.listed.iter().map(|b| b.count_ones()).sum::<u32>(), 200);
+        assert_eq!(listed(&w).len(), 400);
     }
 }
