@@ -27,6 +27,8 @@ pub struct Worklist {
     /// bits of a few consecutive words: relisting them is a fixed number of masked ORs,
     /// with no loop and no branch on whether the update corrected enough.
     neighbourhood: Vec<Neighbourhood>,
+    /// The neighbourhood of each grain: its near contacts.
+    of_grain: Vec<Neighbourhood>,
     body_count: usize,
     /// A far contact was taken in since the adjacency was built.
     adjacency_stale: bool,
@@ -41,11 +43,66 @@ const SPAN: usize = 4;
 /// The contacts sharing a grain with one contact: bit b of `masks[w]` is contact
 /// (`first_word` + w) · 64 + b. A contact with a neighbour beyond the span `spills` and
 /// is relisted through the adjacency instead.
-#[derive(Clone, Copy, Default)]
+#[derive(Clone, Copy)]
 struct Neighbourhood {
     first_word: u32,
     spills: bool,
     masks: [u64; SPAN],
+}
+
+impl Neighbourhood {
+    /// No contact; its first word is placed by the first one added.
+    fn empty() -> Self {
+        Neighbourhood {
+            first_word: u32::MAX,
+            spills: false,
+            masks: [0; SPAN],
+        }
+    }
+
+    /// Moves the span to start at word `first` (at or below the current start); spills
+    /// if a contact would leave it.
+    fn start_at(&mut self, first: u32) {
+        if self.first_word == u32::MAX {
+            self.first_word = first;
+            return;
+        }
+        let shift = (self.first_word - first) as usize;
+        if shift == 0 {
+            return;
+        }
+        self.spills |= self.masks[SPAN.saturating_sub(shift)..]
+            .iter()
+            .any(|&m| m != 0);
+        for w in (0..SPAN).rev() {
+            self.masks[w] = if w >= shift { self.masks[w - shift] } else { 0 };
+        }
+        self.first_word = first;
+    }
+
+    fn add(&mut self, contact: usize) {
+        let word = (contact / WORD) as u32;
+        self.start_at(word.min(self.first_word));
+        match self.masks.get_mut((word - self.first_word) as usize) {
+            Some(mask) => *mask |= 1 << (contact % WORD),
+            None => self.spills = true,
+        }
+    }
+
+    fn merge(&mut self, other: &Neighbourhood) {
+        if other.first_word == u32::MAX {
+            return;
+        }
+        self.spills |= other.spills;
+        self.start_at(other.first_word.min(self.first_word));
+        let shift = (other.first_word - self.first_word) as usize;
+        for (w, &mask) in other.masks.iter().enumerate() {
+            match self.masks.get_mut(w + shift) {
+                Some(word) => *word |= mask,
+                None => self.spills |= mask != 0,
+            }
+        }
+    }
 }
 
 #[inline(always)]
@@ -125,43 +182,30 @@ impl Worklist {
         self.build_neighbourhoods(contacts);
     }
 
-    /// The neighbourhood of every near contact, from the adjacency.
+    /// The neighbourhood of every near contact: the union of its grains' near contacts,
+    /// each grain's gathered once.
     fn build_neighbourhoods(&mut self, contacts: &[Contact]) {
-        let static_body = self.body_count - 1;
+        let grains = self.body_count - 1;
+        self.of_grain.clear();
+        self.of_grain.extend((0..grains).map(|b| {
+            let near = &self.adjacent[self.first[b] as usize..self.first[b + 1] as usize];
+            let mut hood = Neighbourhood::empty();
+            for &n in near {
+                hood.add(n as usize);
+            }
+            hood
+        }));
         self.neighbourhood.clear();
         self.neighbourhood
-            .resize(contacts.len(), Neighbourhood::default());
+            .resize(contacts.len(), Neighbourhood::empty());
         for (k, c) in contacts.iter().enumerate() {
-            if !is_set(&self.near, k) {
-                continue;
-            }
-            let of = |b: usize| {
-                let range = if b == static_body {
-                    0..0
-                } else {
-                    self.first[b] as usize..self.first[b + 1] as usize
-                };
-                self.adjacent[range].iter().map(|&n| n as usize / WORD)
-            };
-            let lowest = of(c.i as usize).chain(of(c.j as usize)).min();
-            let first_word = lowest.unwrap_or(k / WORD);
-            let mut hood = Neighbourhood {
-                first_word: first_word as u32,
-                ..Neighbourhood::default()
-            };
-            for b in [c.i as usize, c.j as usize] {
-                if b == static_body {
-                    continue;
+            if is_set(&self.near, k) {
+                let mut hood = self.of_grain[c.i as usize];
+                if let Some(other) = self.of_grain.get(c.j as usize) {
+                    hood.merge(other);
                 }
-                for &n in &self.adjacent[self.first[b] as usize..self.first[b + 1] as usize] {
-                    let word = n as usize / WORD - first_word;
-                    match hood.masks.get_mut(word) {
-                        Some(mask) => *mask |= 1 << (n as usize % WORD),
-                        None => hood.spills = true,
-                    }
-                }
+                self.neighbourhood[k] = hood;
             }
-            self.neighbourhood[k] = hood;
         }
     }
 
