@@ -51,57 +51,51 @@ struct Neighbourhood {
 }
 
 impl Neighbourhood {
-    /// No contact; its first word is placed by the first one added.
-    fn empty() -> Self {
-        Neighbourhood {
-            first_word: u32::MAX,
-            spills: false,
+    /// No contact.
+    const EMPTY: Neighbourhood = Neighbourhood {
+        first_word: u32::MAX,
+        spills: false,
+        masks: [0; SPAN],
+    };
+
+    /// The neighbourhood of `contacts`, in increasing order.
+    fn of_sorted(contacts: &[u32]) -> Self {
+        let (Some(&low), Some(&high)) = (contacts.first(), contacts.last()) else {
+            return Self::EMPTY;
+        };
+        let first_word = low as usize / WORD;
+        let mut hood = Neighbourhood {
+            first_word: first_word as u32,
+            spills: high as usize / WORD - first_word >= SPAN,
             masks: [0; SPAN],
-        }
-    }
-
-    /// Moves the span to start at word `first` (at or below the current start); spills
-    /// if a contact would leave it.
-    fn start_at(&mut self, first: u32) {
-        if self.first_word == u32::MAX {
-            self.first_word = first;
-            return;
-        }
-        let shift = (self.first_word - first) as usize;
-        if shift == 0 {
-            return;
-        }
-        self.spills |= self.masks[SPAN.saturating_sub(shift)..]
-            .iter()
-            .any(|&m| m != 0);
-        for w in (0..SPAN).rev() {
-            self.masks[w] = if w >= shift { self.masks[w - shift] } else { 0 };
-        }
-        self.first_word = first;
-    }
-
-    fn add(&mut self, contact: usize) {
-        let word = (contact / WORD) as u32;
-        self.start_at(word.min(self.first_word));
-        match self.masks.get_mut((word - self.first_word) as usize) {
-            Some(mask) => *mask |= 1 << (contact % WORD),
-            None => self.spills = true,
-        }
-    }
-
-    fn merge(&mut self, other: &Neighbourhood) {
-        if other.first_word == u32::MAX {
-            return;
-        }
-        self.spills |= other.spills;
-        self.start_at(other.first_word.min(self.first_word));
-        let shift = (other.first_word - self.first_word) as usize;
-        for (w, &mask) in other.masks.iter().enumerate() {
-            match self.masks.get_mut(w + shift) {
-                Some(word) => *word |= mask,
-                None => self.spills |= mask != 0,
+        };
+        if !hood.spills {
+            for &n in contacts {
+                hood.masks[n as usize / WORD - first_word] |= 1 << (n as usize % WORD);
             }
         }
+        hood
+    }
+
+    /// The union of two neighbourhoods.
+    fn union(&self, other: &Neighbourhood) -> Self {
+        let (low, high) = match self.first_word <= other.first_word {
+            true => (self, other),
+            false => (other, self),
+        };
+        if high.first_word == u32::MAX {
+            return *low;
+        }
+        let shift = (high.first_word - low.first_word) as usize;
+        let mut hood = *low;
+        hood.spills |= high.spills;
+        for (w, &mask) in high.masks.iter().enumerate() {
+            match hood.masks.get_mut(w + shift) {
+                Some(word) => *word |= mask,
+                None => hood.spills |= mask != 0,
+            }
+        }
+        hood
     }
 }
 
@@ -183,30 +177,25 @@ impl Worklist {
     }
 
     /// The neighbourhood of every near contact: the union of its grains' near contacts,
-    /// each grain's gathered once.
+    /// each grain's gathered once (the adjacency lists them in increasing order).
     fn build_neighbourhoods(&mut self, contacts: &[Contact]) {
         let grains = self.body_count - 1;
+        let (first, adjacent) = (&self.first, &self.adjacent);
         self.of_grain.clear();
         self.of_grain.extend((0..grains).map(|b| {
-            let near = &self.adjacent[self.first[b] as usize..self.first[b + 1] as usize];
-            let mut hood = Neighbourhood::empty();
-            for &n in near {
-                hood.add(n as usize);
-            }
-            hood
+            Neighbourhood::of_sorted(&adjacent[first[b] as usize..first[b + 1] as usize])
         }));
         self.neighbourhood.clear();
-        self.neighbourhood
-            .resize(contacts.len(), Neighbourhood::empty());
-        for (k, c) in contacts.iter().enumerate() {
-            if is_set(&self.near, k) {
-                let mut hood = self.of_grain[c.i as usize];
-                if let Some(other) = self.of_grain.get(c.j as usize) {
-                    hood.merge(other);
-                }
-                self.neighbourhood[k] = hood;
+        self.neighbourhood.extend(contacts.iter().enumerate().map(|(k, c)| {
+            if !is_set(&self.near, k) {
+                return Neighbourhood::EMPTY;
             }
-        }
+            let of_i = &self.of_grain[c.i as usize];
+            match self.of_grain.get(c.j as usize) {
+                Some(of_j) => of_i.union(of_j),
+                None => *of_i,
+            }
+        }));
     }
 
     /// Lists every near contact.
