@@ -365,11 +365,12 @@ fn stack_of_a_hundred_carries_its_weight() {
     }
 }
 
-/// The same stack with NSCD's active-set polish after every converged solve (the
-/// case's setting, written out here as well): the
+/// The same stack with NSCD's active-set polish after every converged solve: the
 /// floor carries N m g to round-off at every output and the column is at rest, where
 /// Gauss–Seidel alone lets it breathe within its tolerance (floor force within 4 %,
-/// kinetic energy up to 1e-3 J).
+/// kinetic energy up to 1e-3 J). The polish is exact once Gauss–Seidel has found the
+/// active set; symmetric sweeps, which carry the weight down the column as well as the
+/// floor's reaction up, find it by t = 0.05 s (forward sweeps only by 0.3 s).
 #[test]
 fn stack_of_a_hundred_polished_is_exact() {
     let model = &MODELS[0];
@@ -378,7 +379,10 @@ fn stack_of_a_hundred_polished_is_exact() {
         "stress_nscd_polished_stack_100",
         "stack_100.toml",
         model,
-        &["contact.nscd.polish=always"],
+        &[
+            "contact.nscd.polish=always",
+            "contact.nscd.sweeps=symmetric",
+        ],
     );
     let expect = Expect {
         layers: 100.0,

@@ -132,8 +132,8 @@ impl CellGrid {
         }
     }
 
-    /// Row-major cell of grain `i` in the last `close_pairs` call (rows go up in y):
-    /// an order along which Gauss–Seidel sweeps follow the load path of gravity.
+    /// Row-major cell of grain `i` in the last `close_pairs` call (rows go up in y): an
+    /// order along which Gauss–Seidel sweeps can follow the load path of gravity.
     pub fn cell_of(&self, i: usize) -> u32 {
         self.cell_of[i]
     }

@@ -119,8 +119,8 @@ impl ContactSet {
     }
 
     /// Detects every grain–grain and grain–wall pair within the alert distance, ordered
-    /// by the cell of grain i (rows going up): deterministic, cache friendly, and sweeps
-    /// that run along gravity's load path.
+    /// by the cell of grain i, bottom row first: deterministic, cache friendly, and
+    /// sweeps that carry the reaction of a floor up through the pile in one pass.
     pub fn detect(
         &mut self,
         grains: &Grains,
@@ -205,7 +205,7 @@ impl ContactSet {
         self.sort_spatially();
     }
 
-    /// Orders the contacts by the cell of grain i, rows going up: a stable counting sort,
+    /// Orders the contacts by the cell of grain i, bottom row first: a stable counting sort,
     /// so within a cell they keep the order of detection (the grid's, then the walls').
     fn sort_spatially(&mut self) {
         let (contacts, grid) = (&self.contacts, &self.grid);

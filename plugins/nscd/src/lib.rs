@@ -13,7 +13,9 @@ use sablier_framework::config::plugin_params;
 use sablier_framework::registry::ContactSetup;
 use sablier_framework::{ContactSolver, InputError, Registry};
 
-pub use params::{Convergence, DEFAULT_TOLERANCE_FRACTION, NscdParams, NscdSettings, Polish};
+pub use params::{
+    Convergence, DEFAULT_TOLERANCE_FRACTION, NscdParams, NscdSettings, Polish, Sweeps,
+};
 pub use solver::Nscd;
 
 /// Builds the solver from its `[contact]` section.
@@ -62,6 +64,7 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
         polish: params.polish,
         polish_interval: params.polish_interval,
         far_gap,
+        sweeps: params.sweeps,
     })))
 }
 

@@ -39,6 +39,23 @@ pub struct NscdParams {
     /// then close by more than the tolerance. Default: `inf` (every contact is swept).
     #[serde(default)]
     pub far_gap: Option<f64>,
+    /// The order of the sweeps over the listed contacts. Default: `forward`.
+    #[serde(default)]
+    pub sweeps: Sweeps,
+}
+
+/// The order in which the sweeps visit the listed contacts (by cell, bottom row first).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Sweeps {
+    /// Every sweep bottom row first: a floor's reaction climbs a pile in one sweep. It
+    /// took 15–50 % fewer updates than `symmetric` on most scenes of the test suite.
+    #[default]
+    Forward,
+    /// Alternately bottom row first and top row first (symmetric Gauss–Seidel): a
+    /// weight also goes down in one sweep. Faster on tall thin chains (a column of 100
+    /// grains: 1.4 M updates over 0.3 s with the verified criterion, 27 M forward).
+    Symmetric,
 }
 
 /// When the active-set solve (`polish.rs`) is tried.
@@ -92,6 +109,7 @@ pub struct NscdSettings {
     pub polish: Polish,
     pub polish_interval: u32,
     pub far_gap: f64,
+    pub sweeps: Sweeps,
 }
 
 /// Default tolerance as a fraction of the smallest radius.

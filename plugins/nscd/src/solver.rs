@@ -14,14 +14,15 @@
 //!
 //! The worklist (`worklist.rs`): a contact is solved again while an update of a contact
 //! it shares a grain with corrected the relative displacement by more than the
-//! tolerance. Sweeps visit the listed contacts in the set's order, alternating direction
-//! (symmetric Gauss–Seidel), which is deterministic and cache friendly.
+//! tolerance. Sweeps visit the listed contacts in the set's order, bottom row first
+//! (`contact.nscd.sweeps`: or alternately top row first, symmetric Gauss–Seidel), which
+//! is deterministic and cache friendly.
 
 use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
 use crate::contacts::{Contact, ContactSet, SolverBody, WALL_FLAG, load_bodies, store_bodies};
-use crate::params::{Convergence, NscdSettings, Polish};
+use crate::params::{Convergence, NscdSettings, Polish, Sweeps};
 use crate::polish::ActiveSetSolve;
 use crate::warm::WarmStart;
 use crate::worklist::{WORD, Worklist};
@@ -184,10 +185,11 @@ impl Nscd {
         let mut next_polish = self.polish_wait;
         self.steps_to_polish = self.steps_to_polish.saturating_sub(1);
         for sweep in 0..self.settings.max_iterations {
-            let (any, swept) = if sweep % 2 == 0 {
-                self.sweep_forward(frictionless)
-            } else {
+            let backward = self.settings.sweeps == Sweeps::Symmetric && sweep % 2 == 1;
+            let (any, swept) = if backward {
                 self.sweep_backward(frictionless)
+            } else {
+                self.sweep_forward(frictionless)
             };
             updates += swept;
             let due = sweep + 1 == next_polish;
@@ -253,7 +255,7 @@ impl Nscd {
         (any, updates)
     }
 
-    /// As `sweep_forward`, in the reverse order (symmetric Gauss–Seidel).
+    /// As `sweep_forward`, top row first (the other half of `Sweeps::Symmetric`).
     fn sweep_backward(&mut self, frictionless: bool) -> (bool, u64) {
         let (mut any, mut updates) = (false, 0);
         for word in (0..self.worklist.words()).rev() {

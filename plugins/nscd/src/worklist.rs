@@ -3,7 +3,7 @@
 //! A contact is listed while an update of a contact it shares a grain with (itself
 //! included) corrected the relative displacement by more than the tolerance since it was
 //! last solved. The listed contacts are bits in contact order, so a sweep visits only
-//! them, in the set's (spatial) order, forward or backward, without touching the others;
+//! them, in the set's (spatial) order, without touching the others;
 //! the contacts of each grain come from an adjacency built once per solve, and each
 //! contact's neighbours are kept as bit masks over a few words, so that relisting them
 //! costs no branch. (Testing every contact at every sweep instead was 20 % slower on a
@@ -186,16 +186,17 @@ impl Worklist {
             Neighbourhood::of_sorted(&adjacent[first[b] as usize..first[b + 1] as usize])
         }));
         self.neighbourhood.clear();
-        self.neighbourhood.extend(contacts.iter().enumerate().map(|(k, c)| {
-            if !is_set(&self.near, k) {
-                return Neighbourhood::EMPTY;
-            }
-            let of_i = &self.of_grain[c.i as usize];
-            match self.of_grain.get(c.j as usize) {
-                Some(of_j) => of_i.union(of_j),
-                None => *of_i,
-            }
-        }));
+        self.neighbourhood
+            .extend(contacts.iter().enumerate().map(|(k, c)| {
+                if !is_set(&self.near, k) {
+                    return Neighbourhood::EMPTY;
+                }
+                let of_i = &self.of_grain[c.i as usize];
+                match self.of_grain.get(c.j as usize) {
+                    Some(of_j) => of_i.union(of_j),
+                    None => *of_i,
+                }
+            }));
     }
 
     /// Lists every near contact.

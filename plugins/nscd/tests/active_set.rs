@@ -7,7 +7,7 @@ use sablier_framework::model::{
     GrainSpec, Grains, InertiaModel, Materials, Wall, WallMotion, WallShape,
 };
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver, Vec2};
-use sablier_nscd::{Convergence, Nscd, NscdSettings, Polish};
+use sablier_nscd::{Convergence, Nscd, NscdSettings, Polish, Sweeps};
 
 const DT: f64 = 1e-3;
 const G: f64 = 9.81;
@@ -24,6 +24,7 @@ fn settings(polish: Polish) -> NscdSettings {
         polish,
         polish_interval: 50,
         far_gap: 0.0,
+        sweeps: Sweeps::Forward,
     }
 }
 

@@ -4,7 +4,7 @@ use sablier_framework::model::{
     GrainSpec, Grains, InertiaModel, Materials, Wall, WallMotion, WallShape,
 };
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver, Vec2};
-use sablier_nscd::{Convergence, Nscd, NscdSettings, Polish};
+use sablier_nscd::{Convergence, Nscd, NscdSettings, Polish, Sweeps};
 
 /// A grain of density 1000 and material "grain".
 fn grain(position: Vec2, radius: f64, velocity: Vec2) -> GrainSpec {
@@ -38,6 +38,7 @@ fn settings(convergence: Convergence, far_gap: f64) -> NscdSettings {
         polish: Polish::Off,
         polish_interval: 50,
         far_gap,
+        sweeps: Sweeps::Forward,
     }
 }
 
@@ -105,10 +106,14 @@ fn moving_wall_drags_a_sticking_grain() {
 /// above `far_gap`) that an impact closes is taken in. Grain A hits B at 10 m/s and B
 /// is pushed 5 mm towards C in 1 ms: with equal masses, the least-energy solution
 /// keeps A with B (v_A = v_B) and closes B–C exactly (v_B − v_C = 2 mm / dt), so
-/// v_A = v_B = 4 and v_C = 2 m/s. Left out, C would stay at rest inside B.
+/// v_A = v_B = 4 and v_C = 2 m/s. Left out, C would stay at rest inside B. (Both sweep
+/// orders: the grains share a cell row, so the backward sweep meets them in reverse.)
 #[test]
 fn a_far_contact_closed_by_an_impact_is_taken_in() {
-    for convergence in [Convergence::Local, Convergence::Verified] {
+    let cases = [Convergence::Local, Convergence::Verified]
+        .into_iter()
+        .flat_map(|c| [Sweeps::Forward, Sweeps::Symmetric].map(|s| (c, s)));
+    for (convergence, sweeps) in cases {
         for far_gap in [0.0, 1e-3, f64::INFINITY] {
             let mut materials = Materials::default();
             let specs = [
@@ -118,14 +123,17 @@ fn a_far_contact_closed_by_an_impact_is_taken_in() {
             ];
             let mut grains = grains_of(&specs, &mut materials, InertiaModel::Disk);
             materials.set_friction("grain", "grain", 0.5);
-            let settings = settings(convergence, far_gap);
+            let settings = NscdSettings {
+                sweeps,
+                ..settings(convergence, far_gap)
+            };
             solve_with(settings, &mut grains, &[], &materials);
             let v: Vec<f64> = grains.velocity.iter().map(|v| v.x).collect();
             let expected = [4.0, 4.0, 2.0];
             for (k, (v, e)) in v.iter().zip(expected).enumerate() {
                 assert!(
                     (v - e).abs() < 1e-8,
-                    "{convergence:?}, far_gap {far_gap}: grain {k} at {v} m/s, not {e}"
+                    "{convergence:?}, {sweeps:?}, far_gap {far_gap}: grain {k} at {v} m/s, not {e}"
                 );
             }
         }
