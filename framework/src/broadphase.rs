@@ -1,6 +1,7 @@
 //! Cell-grid broad phase in f64: every pair of grains whose surfaces are closer than
 //! the alert distance. Cells are at least one interaction range wide, so each grain
-//! meets only its own cell and half of the eight neighbours.
+//! meets only its own cell and half of the eight neighbours (the cell on its right and
+//! the three above), and each pair is met once.
 
 use crate::Vec2;
 
@@ -12,10 +13,9 @@ pub struct CellGrid {
     cell_of: Vec<u32>,
     members: Vec<u32>,
     fill: Vec<u32>,
+    sorted_position: Vec<Vec2>,
+    sorted_radius: Vec<f64>,
 }
-
-/// The half stencil: the cell itself plus four neighbours, so each pair is met once.
-const HALF_STENCIL: [(i64, i64); 4] = [(1, 0), (-1, 1), (0, 1), (1, 1)];
 
 impl CellGrid {
     /// Appends to `pairs` every (i, j), i < j, of active grains with
@@ -100,31 +100,35 @@ impl CellGrid {
             self.sorted[self.fill[c] as usize] = i;
             self.fill[c] += 1;
         }
-        let close = |i: usize, j: usize| {
-            let limit = radius[i] + radius[j] + alert_distance;
-            (position[j] - position[i]).norm_squared() < limit * limit
+        // Positions and radii in cell order: a cell's right neighbour follows it, and the
+        // three cells above a cell are one run, so the half stencil is two runs.
+        self.sorted_position.clear();
+        self.sorted_position
+            .extend(self.sorted.iter().map(|&i| position[i as usize]));
+        self.sorted_radius.clear();
+        self.sorted_radius
+            .extend(self.sorted.iter().map(|&i| radius[i as usize]));
+        let (x, r, start) = (&self.sorted_position, &self.sorted_radius, &self.cell_start);
+        let close = |a: usize, b: usize| {
+            let limit = r[a] + r[b] + alert_distance;
+            (x[b] - x[a]).norm_squared() < limit * limit
         };
         for cy in 0..ny {
             for cx in 0..nx {
-                let own = self.range((cy * nx + cx) as usize);
-                for a in own.clone() {
+                let own = (cy * nx + cx) as usize;
+                let same_row_end = start[own + 1 + (cx + 1 < nx) as usize] as usize;
+                let above = if cy + 1 < ny {
+                    let row = (cy + 1) * nx;
+                    let (left, right) = (row + (cx - 1).max(0), row + (cx + 1).min(nx - 1));
+                    start[left as usize] as usize..start[right as usize + 1] as usize
+                } else {
+                    0..0
+                };
+                for a in start[own] as usize..start[own + 1] as usize {
                     let i = self.sorted[a] as usize;
-                    for b in a + 1..own.end {
-                        let j = self.sorted[b] as usize;
-                        if close(i, j) {
-                            pairs.push(ordered(i, j));
-                        }
-                    }
-                    for (dx, dy) in HALF_STENCIL {
-                        let (ox, oy) = (cx + dx, cy + dy);
-                        if ox < 0 || ox >= nx || oy >= ny {
-                            continue;
-                        }
-                        for b in self.range((oy * nx + ox) as usize) {
-                            let j = self.sorted[b] as usize;
-                            if close(i, j) {
-                                pairs.push(ordered(i, j));
-                            }
+                    for b in (a + 1..same_row_end).chain(above.clone()) {
+                        if close(a, b) {
+                            pairs.push(ordered(i, self.sorted[b] as usize));
                         }
                     }
                 }
@@ -141,10 +145,6 @@ impl CellGrid {
     /// The number of cells of the last `close_pairs` call: `cell_of` is below it.
     pub fn cell_count(&self) -> usize {
         self.cell_start.len().saturating_sub(1)
-    }
-
-    fn range(&self, cell: usize) -> std::ops::Range<usize> {
-        self.cell_start[cell] as usize..self.cell_start[cell + 1] as usize
     }
 }
 
