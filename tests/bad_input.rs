@@ -249,6 +249,25 @@ fn bad_far_gap_and_retry_growth() {
     }
 }
 
+/// An unknown sweep order is refused, naming the key and the orders there are.
+#[test]
+fn unknown_sweep_order() {
+    let message = refused_variant(
+        "sweep_order",
+        (
+            "solver = \"nscd\"\n",
+            0,
+            "solver = \"nscd\"\n[contact.nscd]\nsweeps = \"sideways\"\n",
+        ),
+        "sweeps = \"sideways\"",
+        "contact.nscd.sweeps",
+    );
+    assert!(
+        message.contains("forward") && message.contains("symmetric"),
+        "{message}"
+    );
+}
+
 /// A solver's parameter written directly under `[contact]` is refused with a pointer to
 /// the solver's own table, so that switching `contact.solver` never leaves it unread.
 #[test]
