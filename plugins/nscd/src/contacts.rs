@@ -48,6 +48,14 @@ pub struct Contact {
     pub tangent_impulse: f64,
 }
 
+/// What one detection reads of the scene.
+pub struct Scene<'a> {
+    pub grains: &'a Grains,
+    pub walls: &'a [Wall],
+    pub materials: &'a Materials,
+    pub dt: f64,
+}
+
 #[derive(Default)]
 pub struct ContactSet {
     pub contacts: Vec<Contact>,
@@ -56,11 +64,11 @@ pub struct ContactSet {
     pub key: Vec<u64>,
     pub pairs: Vec<(u32, u32)>,
     pub grid: CellGrid,
-    /// Counting-sort buffers of `sort_spatially`.
+    /// (grain, wall) pairs within the alert distance.
+    wall_pairs: Vec<(u32, u32)>,
+    /// Counting-sort buffers of the contacts' order.
     cell_start: Vec<u32>,
     order: Vec<u32>,
-    scratch: Vec<Contact>,
-    scratch_key: Vec<u64>,
 }
 
 /// Loads the grains into solver bodies, plus the static body of the walls.
@@ -102,15 +110,22 @@ fn predicted_proximity(
     free_velocity: Vec2,
     dt: f64,
 ) -> Option<WallProximity> {
-    let WallShape::Circle {
-        side: CircleSide::Inside,
-        ..
-    } = wall.shape
-    else {
+    if !is_concave(wall) {
         return None;
-    };
+    }
     let predicted = position + (free_velocity - wall.motion.velocity) * dt;
     Some(wall.proximity(predicted, radius))
+}
+
+/// The inside of a circle: the one wall shape that bends towards the grains.
+fn is_concave(wall: &Wall) -> bool {
+    matches!(
+        wall.shape,
+        WallShape::Circle {
+            side: CircleSide::Inside,
+            ..
+        }
+    )
 }
 
 impl ContactSet {
@@ -119,19 +134,12 @@ impl ContactSet {
     }
 
     /// Detects every grain–grain and grain–wall pair within the alert distance, ordered
-    /// by the cell of grain i, bottom row first: deterministic, cache friendly, and
-    /// sweeps that carry the reaction of a floor up through the pile in one pass.
-    pub fn detect(
-        &mut self,
-        grains: &Grains,
-        walls: &[Wall],
-        materials: &Materials,
-        bodies: &[SolverBody],
-        dt: f64,
-        alert: f64,
-    ) {
-        self.contacts.clear();
-        self.key.clear();
+    /// by the cell of grain i, bottom row first (in a cell: the grid's pairs, then the
+    /// walls', each in the order met): deterministic, cache friendly, and sweeps that
+    /// carry the reaction of a floor up through the pile in one pass. The order is found
+    /// on the pairs, and each contact is written once, in its place.
+    pub fn detect(&mut self, scene: &Scene<'_>, bodies: &[SolverBody], alert: f64) {
+        let grains = scene.grains;
         let mut pairs = std::mem::take(&mut self.pairs);
         self.grid.close_pairs(
             &grains.position,
@@ -140,91 +148,89 @@ impl ContactSet {
             alert,
             &mut pairs,
         );
-        let static_body = (bodies.len() - 1) as u32;
-        for &(a, b) in &pairs {
-            let (i, j) = (a as usize, b as usize);
-            if grains.inv_mass[i] == 0.0 && grains.inv_mass[j] == 0.0 {
-                continue;
-            }
-            let offset = grains.position[j] - grains.position[i];
-            let distance = offset.norm();
-            let normal = if distance > 0.0 {
-                offset / distance
-            } else {
-                Vec2::x()
-            };
-            let gap = distance - grains.radius[i] - grains.radius[j];
-            let mu = materials.friction(grains.material[i], grains.material[j]);
-            self.push(
-                bodies,
-                a,
-                b,
-                ((a as u64) << 32) | b as u64,
-                normal,
-                gap / dt,
-                0.0,
-                mu,
-                dt,
-            );
-        }
-        for i in 0..grains.len() {
-            if grains.lost[i] || grains.inv_mass[i] == 0.0 {
-                continue;
-            }
-            for (w, wall) in walls.iter().enumerate() {
-                let near = wall.proximity(grains.position[i], grains.radius[i]);
-                if near.gap >= alert {
-                    continue;
+        pairs.retain(|&(a, b)| {
+            grains.inv_mass[a as usize] != 0.0 || grains.inv_mass[b as usize] != 0.0
+        });
+        self.wall_pairs.clear();
+        for i in (0..grains.len()).filter(|&i| !grains.lost[i] && grains.inv_mass[i] != 0.0) {
+            for (w, wall) in scene.walls.iter().enumerate() {
+                if wall.proximity(grains.position[i], grains.radius[i]).gap < alert {
+                    self.wall_pairs.push((i as u32, w as u32));
                 }
-                let free = bodies[i].velocity;
-                let predicted =
-                    predicted_proximity(wall, grains.position[i], grains.radius[i], free, dt);
-                let near = predicted.unwrap_or(near);
-                let surface = wall.surface_velocity(near.point);
-                // The velocity about which the end-of-step gap is linearised: the grain's
-                // own free velocity about its predicted position (concave walls), or the
-                // wall's surface (exact for flat and convex walls).
-                let reference = if predicted.is_some() { free } else { surface };
-                let bias_n = near.gap / dt + reference.dot(&near.normal);
-                let mu = materials.friction(grains.material[i], wall.material);
-                let key = WALL_FLAG | ((i as u64) << 32) | w as u64;
-                self.push(
-                    bodies,
-                    i as u32,
-                    static_body,
-                    key,
-                    near.normal,
-                    bias_n,
-                    surface.dot(&perp(near.normal)),
-                    mu,
-                    dt,
-                );
             }
         }
+        let grain_pairs = pairs.len();
+        let grain_i = |k: usize| match k < grain_pairs {
+            true => pairs[k].0,
+            false => self.wall_pairs[k - grain_pairs].0,
+        };
+        let cell = |k: usize| self.grid.cell_of(grain_i(k) as usize) as usize;
+        let count = grain_pairs + self.wall_pairs.len();
+        let (grid_cells, mut order) = (self.grid.cell_count(), std::mem::take(&mut self.order));
+        grouping::group(count, grid_cells, cell, &mut self.cell_start, &mut order);
+        self.contacts.clear();
+        self.key.clear();
+        for &k in &order {
+            let k = k as usize;
+            match k < grain_pairs {
+                true => self.push_pair(scene, bodies, pairs[k]),
+                false => self.push_wall(scene, bodies, self.wall_pairs[k - grain_pairs]),
+            }
+        }
+        self.order = order;
         self.pairs = pairs;
-        self.sort_spatially();
     }
 
-    /// Orders the contacts by the cell of grain i, bottom row first: a stable counting sort,
-    /// so within a cell they keep the order of detection (the grid's, then the walls').
-    fn sort_spatially(&mut self) {
-        let (contacts, grid) = (&self.contacts, &self.grid);
-        let cell = |k: usize| grid.cell_of(contacts[k].i as usize) as usize;
-        grouping::group(
-            contacts.len(),
-            grid.cell_count(),
-            cell,
-            &mut self.cell_start,
-            &mut self.order,
+    fn push_pair(&mut self, scene: &Scene<'_>, bodies: &[SolverBody], (a, b): (u32, u32)) {
+        let grains = scene.grains;
+        let (i, j) = (a as usize, b as usize);
+        let offset = grains.position[j] - grains.position[i];
+        let distance = offset.norm();
+        let normal = if distance > 0.0 {
+            offset / distance
+        } else {
+            Vec2::x()
+        };
+        let gap = distance - grains.radius[i] - grains.radius[j];
+        let mu = scene
+            .materials
+            .friction(grains.material[i], grains.material[j]);
+        let key = ((a as u64) << 32) | b as u64;
+        let dt = scene.dt;
+        self.push(bodies, a, b, key, normal, gap / dt, 0.0, mu, dt);
+    }
+
+    fn push_wall(&mut self, scene: &Scene<'_>, bodies: &[SolverBody], (i, w): (u32, u32)) {
+        let (grains, dt) = (scene.grains, scene.dt);
+        let (wall, k) = (&scene.walls[w as usize], i as usize);
+        let free = bodies[k].velocity;
+        let (position, radius) = (grains.position[k], grains.radius[k]);
+        let near = predicted_proximity(wall, position, radius, free, dt)
+            .unwrap_or_else(|| wall.proximity(position, radius));
+        let surface = wall.surface_velocity(near.point);
+        // The velocity about which the end-of-step gap is linearised: the grain's own free
+        // velocity about its predicted position (concave walls), or the wall's surface
+        // (exact for flat and convex walls).
+        let reference = match is_concave(wall) {
+            true => free,
+            false => surface,
+        };
+        let bias_n = near.gap / dt + reference.dot(&near.normal);
+        let mu = scene.materials.friction(grains.material[k], wall.material);
+        let key = WALL_FLAG | ((i as u64) << 32) | w as u64;
+        let bias_t = surface.dot(&perp(near.normal));
+        let static_body = (bodies.len() - 1) as u32;
+        self.push(
+            bodies,
+            i,
+            static_body,
+            key,
+            near.normal,
+            bias_n,
+            bias_t,
+            mu,
+            dt,
         );
-        self.scratch.clear();
-        self.scratch
-            .extend(self.order.iter().map(|&k| self.contacts[k as usize]));
-        std::mem::swap(&mut self.contacts, &mut self.scratch);
-        self.scratch_key.clear();
-        self.scratch_key
-            .extend(self.order.iter().map(|&k| self.key[k as usize]));
-        std::mem::swap(&mut self.key, &mut self.scratch_key);
     }
 
     #[allow(clippy::too_many_arguments)]

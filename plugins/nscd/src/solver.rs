@@ -21,7 +21,9 @@
 use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
-use crate::contacts::{Contact, ContactSet, SolverBody, WALL_FLAG, load_bodies, store_bodies};
+use crate::contacts::{
+    Contact, ContactSet, Scene, SolverBody, WALL_FLAG, load_bodies, store_bodies,
+};
 use crate::params::{Convergence, NscdSettings, Polish, Sweeps};
 use crate::polish::ActiveSetSolve;
 use crate::warm::WarmStart;
@@ -397,14 +399,14 @@ impl ContactSolver for Nscd {
         if self.settings.polish != Polish::Off {
             self.free_bodies.clone_from(&self.bodies);
         }
-        self.set.detect(
+        let scene = Scene {
             grains,
-            problem.walls,
-            problem.materials,
-            &self.bodies,
-            problem.dt,
-            problem.alert_distance,
-        );
+            walls: problem.walls,
+            materials: problem.materials,
+            dt: problem.dt,
+        };
+        self.set
+            .detect(&scene, &self.bodies, problem.alert_distance);
         let count = self.set.len();
         report.contacts = count;
         if count > 0 {
