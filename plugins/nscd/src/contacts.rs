@@ -64,8 +64,8 @@ pub struct ContactSet {
     pub key: Vec<u64>,
     pub pairs: Vec<(u32, u32)>,
     pub grid: CellGrid,
-    /// (grain, wall) pairs within the alert distance.
-    wall_pairs: Vec<(u32, u32)>,
+    /// (grain, wall) pairs within the alert distance, with the grain's proximity.
+    wall_pairs: Vec<(u32, u32, WallProximity)>,
     /// Counting-sort buffers of the contacts' order.
     cell_start: Vec<u32>,
     order: Vec<u32>,
@@ -110,22 +110,15 @@ fn predicted_proximity(
     free_velocity: Vec2,
     dt: f64,
 ) -> Option<WallProximity> {
-    if !is_concave(wall) {
+    let WallShape::Circle {
+        side: CircleSide::Inside,
+        ..
+    } = wall.shape
+    else {
         return None;
-    }
+    };
     let predicted = position + (free_velocity - wall.motion.velocity) * dt;
     Some(wall.proximity(predicted, radius))
-}
-
-/// The inside of a circle: the one wall shape that bends towards the grains.
-fn is_concave(wall: &Wall) -> bool {
-    matches!(
-        wall.shape,
-        WallShape::Circle {
-            side: CircleSide::Inside,
-            ..
-        }
-    )
 }
 
 impl ContactSet {
@@ -154,8 +147,9 @@ impl ContactSet {
         self.wall_pairs.clear();
         for i in (0..grains.len()).filter(|&i| !grains.lost[i] && grains.inv_mass[i] != 0.0) {
             for (w, wall) in scene.walls.iter().enumerate() {
-                if wall.proximity(grains.position[i], grains.radius[i]).gap < alert {
-                    self.wall_pairs.push((i as u32, w as u32));
+                let near = wall.proximity(grains.position[i], grains.radius[i]);
+                if near.gap < alert {
+                    self.wall_pairs.push((i as u32, w as u32, near));
                 }
             }
         }
@@ -200,21 +194,22 @@ impl ContactSet {
         self.push(bodies, a, b, key, normal, gap / dt, 0.0, mu, dt);
     }
 
-    fn push_wall(&mut self, scene: &Scene<'_>, bodies: &[SolverBody], (i, w): (u32, u32)) {
+    fn push_wall(
+        &mut self,
+        scene: &Scene<'_>,
+        bodies: &[SolverBody],
+        (i, w, near): (u32, u32, WallProximity),
+    ) {
         let (grains, dt) = (scene.grains, scene.dt);
         let (wall, k) = (&scene.walls[w as usize], i as usize);
         let free = bodies[k].velocity;
-        let (position, radius) = (grains.position[k], grains.radius[k]);
-        let near = predicted_proximity(wall, position, radius, free, dt)
-            .unwrap_or_else(|| wall.proximity(position, radius));
+        let predicted = predicted_proximity(wall, grains.position[k], grains.radius[k], free, dt);
+        let near = predicted.unwrap_or(near);
         let surface = wall.surface_velocity(near.point);
         // The velocity about which the end-of-step gap is linearised: the grain's own free
         // velocity about its predicted position (concave walls), or the wall's surface
         // (exact for flat and convex walls).
-        let reference = match is_concave(wall) {
-            true => free,
-            false => surface,
-        };
+        let reference = if predicted.is_some() { free } else { surface };
         let bias_n = near.gap / dt + reference.dot(&near.normal);
         let mu = scene.materials.friction(grains.material[k], wall.material);
         let key = WALL_FLAG | ((i as u64) << 32) | w as u64;

@@ -189,9 +189,9 @@ impl Nscd {
         for sweep in 0..self.settings.max_iterations {
             let backward = self.settings.sweeps == Sweeps::Symmetric && sweep % 2 == 1;
             let (any, swept) = if backward {
-                self.sweep_backward(frictionless)
+                self.sweep::<false>(frictionless)
             } else {
-                self.sweep_forward(frictionless)
+                self.sweep::<true>(frictionless)
             };
             updates += swept;
             let due = sweep + 1 == next_polish;
@@ -235,40 +235,35 @@ impl Nscd {
         corrected
     }
 
-    /// One sweep over the listed contacts in the set's order; returns whether any
-    /// correction exceeded the tolerance, and the number of updates. Each word of the
-    /// worklist is read once and its contacts solved from that copy, so which contact
-    /// comes next does not wait on the relisting; the word is read again when the copy
-    /// runs out, for contacts relisted ahead of the sweep.
-    fn sweep_forward(&mut self, frictionless: bool) -> (bool, u64) {
+    /// One sweep over the listed contacts in the set's order (bottom row first if
+    /// `FORWARD`, else top row first); returns whether any correction exceeded the
+    /// tolerance, and the number of updates. Each word of the worklist is read once and
+    /// its contacts solved from that copy, so which contact comes next does not wait on
+    /// the relisting; the word is read again when the copy runs out, for contacts
+    /// relisted ahead of the sweep.
+    fn sweep<const FORWARD: bool>(&mut self, frictionless: bool) -> (bool, u64) {
         let (mut any, mut updates) = (false, 0);
-        for word in 0..self.worklist.words() {
+        let words = self.worklist.words();
+        for step in 0..words {
+            let word = if FORWARD { step } else { words - 1 - step };
             let mut pending = self.worklist.word(word);
             while pending != 0 {
-                let bit = pending.trailing_zeros() as usize;
-                pending &= pending - 1;
-                any |= self.solve_listed(word * WORD + bit, frictionless);
-                updates += 1;
-                if pending == 0 && bit + 1 < WORD {
-                    pending = self.worklist.word(word) & (u64::MAX << (bit + 1));
-                }
-            }
-        }
-        (any, updates)
-    }
-
-    /// As `sweep_forward`, top row first (the other half of `Sweeps::Symmetric`).
-    fn sweep_backward(&mut self, frictionless: bool) -> (bool, u64) {
-        let (mut any, mut updates) = (false, 0);
-        for word in (0..self.worklist.words()).rev() {
-            let mut pending = self.worklist.word(word);
-            while pending != 0 {
-                let bit = WORD - 1 - pending.leading_zeros() as usize;
+                let bit = if FORWARD {
+                    pending.trailing_zeros()
+                } else {
+                    WORD as u32 - 1 - pending.leading_zeros()
+                };
                 pending &= !(1 << bit);
-                any |= self.solve_listed(word * WORD + bit, frictionless);
+                any |= self.solve_listed(word * WORD + bit as usize, frictionless);
                 updates += 1;
-                if pending == 0 && bit > 0 {
-                    pending = self.worklist.word(word) & (u64::MAX >> (WORD - bit));
+                if pending == 0 {
+                    // The bits after `bit` in the sweep's direction.
+                    let ahead = if FORWARD {
+                        u64::MAX.checked_shl(bit + 1).unwrap_or(0)
+                    } else {
+                        (1 << bit) - 1
+                    };
+                    pending = self.worklist.word(word) & ahead;
                 }
             }
         }

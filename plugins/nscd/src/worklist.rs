@@ -104,6 +104,11 @@ fn is_set(bits: &[u64], k: usize) -> bool {
     bits[k / WORD] & (1 << (k % WORD)) != 0
 }
 
+#[inline(always)]
+fn set(bits: &mut [u64], k: usize) {
+    bits[k / WORD] |= 1 << (k % WORD);
+}
+
 impl Worklist {
     /// Takes the contacts for which `near` holds into the sweeps, builds their adjacency
     /// over `body_count` bodies, the last one static, and lists them.
@@ -111,7 +116,7 @@ impl Worklist {
         self.near.clear();
         self.near.resize(contacts.len().div_ceil(WORD), 0);
         for k in (0..contacts.len()).filter(|&k| near(k)) {
-            self.near[k / WORD] |= 1 << (k % WORD);
+            set(&mut self.near, k);
         }
         self.body_count = body_count;
         self.build_adjacency(contacts);
@@ -126,7 +131,7 @@ impl Worklist {
     /// must follow before the next relisting.
     pub fn take_in(&mut self, k: usize) {
         self.adjacency_stale |= !self.is_near(k);
-        self.near[k / WORD] |= 1 << (k % WORD);
+        set(&mut self.near, k);
         self.list(k);
     }
 
@@ -224,10 +229,9 @@ impl Worklist {
         let hood = self.neighbourhood[k];
         if hood.spills {
             if corrected {
+                // The static body's range is empty: it relists nothing.
                 self.list_contacts_of(i);
-                if j + 1 != self.body_count {
-                    self.list_contacts_of(j);
-                }
+                self.list_contacts_of(j);
             }
             return;
         }
@@ -240,7 +244,7 @@ impl Worklist {
 
     #[inline(always)]
     pub fn list(&mut self, k: usize) {
-        self.listed[k / WORD] |= 1 << (k % WORD);
+        set(&mut self.listed, k);
     }
 
     #[inline(always)]
@@ -286,7 +290,7 @@ mod tests {
     /// The listed contacts, in order.
     fn listed(w: &Worklist) -> Vec<usize> {
         (0..w.words() * WORD)
-            .filter(|&k| w.word(k / WORD) & (1 << (k % WORD)) != 0)
+            .filter(|&k| is_set(&w.listed, k))
             .collect()
     }
 
