@@ -1,8 +1,9 @@
 //! A mesh that follows the grains (`[fluid.remesh]`): every N fluid steps the rectangle
-//! is meshed again to a size field of the distance to the grains
-//! (`sablier_mesh::GradedRectangle`, `sablier_mesh::size`), the fluid is interpolated onto
-//! it (`crate::remesh::NodeMap`) and projected back onto the coupled continuity
-//! (`crate::remesh::project_divergence`, with the grains' solid flux on the new mesh).
+//! is meshed again to a size field of the distance to the grains (`sablier_mesh::size`),
+//! on a quadtree or by Delaunay refinement (`sablier_mesh::quadtree`,
+//! `sablier_mesh::GradedRectangle`), the fluid is interpolated onto
+//! it (`crate::remesh::NodeMap`) and projected onto the divergence it had
+//! (`crate::remesh::carried_divergence`); the grains' terms are made anew on the new mesh.
 
 use std::collections::BTreeMap;
 
@@ -16,13 +17,15 @@ use crate::coupling::{GrainCoupling, StepGrains};
 use crate::params::{BoundarySpec, RemeshSpec};
 use crate::plugin::positive;
 use crate::projection::locate::TriangleGrid;
-use crate::remesh::{Continuity, NodeMap, project_divergence};
+use crate::remesh::{Continuity, NodeMap, carried_divergence, project_divergence};
 
 /// What a remesh needs besides the solver: the size field's parameters, the rectangle,
 /// the boundary conditions to resolve on each new mesh.
 pub struct MeshFollower {
     pub spec: RemeshSpec,
     pub rectangle: GradedRectangle,
+    /// Whether the mesher is the quadtree (`fluid.remesh.mesher`).
+    pub quadtree: bool,
     pub boundaries: BTreeMap<String, BoundarySpec>,
 }
 
@@ -51,6 +54,16 @@ impl MeshFollower {
         if spec.every == 0 {
             return Err(InputError::at("fluid.remesh.every", "must be at least 1"));
         }
+        let quadtree = match spec.mesher.as_str() {
+            "quadtree" => true,
+            "delaunay" => false,
+            other => {
+                return Err(InputError::at(
+                    "fluid.remesh.mesher",
+                    format!("must be \"quadtree\" or \"delaunay\", got {other:?}"),
+                ));
+            }
+        };
         let rectangle = GradedRectangle {
             min,
             max,
@@ -63,6 +76,7 @@ impl MeshFollower {
         Ok(MeshFollower {
             spec,
             rectangle,
+            quadtree,
             boundaries,
         })
     }
@@ -77,18 +91,21 @@ impl MeshFollower {
             band: self.spec.band,
             grading: self.spec.grading,
         };
-        let mesh = self
-            .rectangle
-            .mesh(&|x| field.size(x))
-            .map_err(|e| stage(format!("meshing around the grains: {e}")))?;
+        let size = |x| field.size(x);
+        let mesh = if self.quadtree {
+            self.rectangle.quadtree_mesh(&size)
+        } else {
+            self.rectangle.mesh(&size)
+        };
+        let mesh = mesh.map_err(|e| stage(format!("meshing around the grains: {e}")))?;
         let conditions = resolve(&mesh, &self.boundaries, "fluid")
             .map_err(|e| stage(format!("boundary conditions on the new mesh: {e}")))?;
         Ok((mesh, conditions))
     }
 
     /// Moves `solver` and `grains` onto a new mesh around the grains, the fluid carried
-    /// over and projected onto the coupled continuity of `step`; the new solver is saved
-    /// (a retried step restores the new mesh's state).
+    /// over with its divergence, and the grains' terms of `step` made on the new mesh; the
+    /// new solver is saved (a retried step restores the new mesh's state).
     pub fn remesh(
         &self,
         solver: &mut FemSolver,
@@ -96,15 +113,17 @@ impl MeshFollower {
         step: &StepGrains<'_>,
     ) -> Result<(), RunError> {
         let (mesh, conditions) = self.mesh(step.state)?;
-        let mut fields = NodeMap::new(&solver.mesh, mesh.nodes()).fields(&solver.fields);
-        grains.move_to_mesh(mesh.nodes(), mesh.triangles());
-        grains.prepare(step, &fields.velocity, &mut fields.porosity)?;
+        let map = NodeMap::new(&solver.mesh, mesh.nodes());
+        let mut fields = map.fields(&solver.fields);
+        let source = carried_divergence(&solver.mesh, &solver.fields.velocity, &map, &mesh);
         let continuity = Continuity {
-            grains: Some(&grains.elements),
-            source: None,
+            grains: None,
+            source: Some(&source),
         };
         project_divergence(&mesh, &conditions, &mut fields, &continuity)
             .map_err(|e| stage(format!("projecting the fluid onto the new mesh: {e}")))?;
+        grains.move_to_mesh(mesh.nodes(), mesh.triangles());
+        grains.prepare(step, &fields.velocity, &mut fields.porosity)?;
         *solver = solver
             .on_new_mesh(mesh, conditions, fields)
             .map_err(|e| stage(format!("the solver on the new mesh: {e}")))?;

@@ -88,6 +88,15 @@ pub struct RemeshSpec {
     /// Growth of the edge length per unit distance beyond the band. Default 0.3.
     #[serde(default = "default_remesh_grading")]
     pub grading: f64,
+    /// `"quadtree"` (default): a balanced quadtree whose kept nodes do not move, so the
+    /// transfer is exact wherever the refinement stayed; `"delaunay"`: Delaunay refinement
+    /// to the field, every node new at each remesh (`sablier_mesh::quadtree`).
+    #[serde(default = "default_remesh_mesher")]
+    pub mesher: String,
+}
+
+fn default_remesh_mesher() -> String {
+    "quadtree".into()
 }
 
 fn default_remesh_every() -> usize {

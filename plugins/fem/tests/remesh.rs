@@ -87,7 +87,7 @@ fn linear_fields_are_carried_over_exactly() {
     let old = solver(old_mesh.clone(), boundaries, fields_of(&old_mesh, u, p));
     let new_mesh = graded(min, max, &|x| 0.05 + 0.05 * x.x);
     let new_conditions = conditions(&new_mesh, boundaries);
-    let (new, report) = remesh(&old, new_mesh, new_conditions, &Continuity::default()).unwrap();
+    let (new, report) = remesh(&old, new_mesh, new_conditions).unwrap();
     for (k, &x) in new.mesh.nodes().iter().enumerate() {
         let f = &new.fields;
         assert!((f.velocity[k] - u(x)).norm() < 1e-13, "u at {x:?}");
@@ -238,7 +238,7 @@ fn channel_run(meshes: &[Mesh]) -> Vec<(f64, f64)> {
             let conditions = conditions(&mesh, CHANNEL);
             let clock = std::time::Instant::now();
             let nodes = mesh.nodes().len();
-            let (next, report) = remesh(&fluid, mesh, conditions, &Continuity::default()).unwrap();
+            let (next, report) = remesh(&fluid, mesh, conditions).unwrap();
             eprintln!(
                 "remesh onto {nodes} nodes: {:.1} ms",
                 1e3 * clock.elapsed().as_secs_f64()

@@ -94,7 +94,7 @@ impl GradedRectangle {
         sum
     }
 
-    fn clamped(&self, size: &dyn Fn(Vec2) -> f64, p: Vec2) -> f64 {
+    pub(crate) fn clamped(&self, size: &dyn Fn(Vec2) -> f64, p: Vec2) -> f64 {
         let h = size(p);
         if h.is_nan() {
             self.h_min

@@ -15,6 +15,7 @@ mod check;
 pub mod disk;
 pub mod gmsh;
 pub mod graded;
+pub mod quadtree;
 pub mod rectangle;
 mod refine;
 pub mod size;

@@ -210,3 +210,70 @@ fn cloud(centre: Vec2, radius: f64, n: usize, r: f64) -> (Vec<Vec2>, Vec<f64>) {
         .collect();
     (centres, vec![r; n])
 }
+
+/// The quadtree mesh of a field around a cloud: a valid rectangle mesh (angles of 45° at
+/// least), edges of the field's size where the field is finest, about as many triangles
+/// as the Delaunay mesh of the same field, and the same nodes, bit for bit, wherever the
+/// field did not change when the cloud moved.
+#[test]
+fn the_quadtree_mesh_keeps_its_nodes_where_the_field_stays() {
+    let (min, max) = (Vec2::new(0.0, 0.0), Vec2::new(0.1, 0.6));
+    let (fine, coarse, band, grading) = (1.5e-3, 15e-3, 1e-2, 0.3);
+    let field_at = |centre: Vec2| {
+        let (centres, radii) = cloud(centre, 3.3e-3, 400, 25e-6);
+        GrainSizeField {
+            distance: GrainDistance::new(&centres, &radii),
+            fine,
+            coarse,
+            band,
+            grading,
+        }
+    };
+    let generator = GradedRectangle {
+        min,
+        max,
+        h_min: fine,
+        h_max: coarse,
+    };
+    let (here, there) = (Vec2::new(0.05, 0.4), Vec2::new(0.05, 0.39));
+    let field = field_at(here);
+    let h = |p: Vec2| field.size(p);
+    let mesh = generator.quadtree_mesh(&h).unwrap();
+    check_rectangle(&mesh, min, max);
+    let worst = (0..mesh.triangles().len())
+        .map(|t| min_angle(&mesh, t))
+        .fold(180.0, f64::min);
+    assert!(worst > 45.0 - 1e-9, "smallest angle {worst}°");
+    let delaunay = generator.mesh(&h).unwrap();
+    let ratio = mesh.triangles().len() as f64 / delaunay.triangles().len() as f64;
+    let near = edge_lengths(&mesh, |c| field.distance.distance(c, 1.0) < band);
+    let (near_mean, _, _) = spread(near);
+    eprintln!(
+        "quadtree: {} triangles ({ratio:.2} of Delaunay's), {} nodes, edges within the band {near_mean:.2e} m",
+        mesh.triangles().len(),
+        mesh.nodes().len()
+    );
+    assert!((0.7..1.4).contains(&ratio), "{ratio}");
+    // Legs of at most 0.93 h and hypotenuses √2 times that: a mean of 1.14 × 0.93 h.
+    assert!((near_mean / fine - 1.06).abs() < 0.1, "{near_mean}");
+
+    let moved = field_at(there);
+    let moved_mesh = generator.quadtree_mesh(&|p| moved.size(p)).unwrap();
+    let reach = band + (coarse - fine) / grading + 2.0 * coarse;
+    let far = |p: &Vec2| (p - here).norm() > reach && (p - there).norm() > reach;
+    let kept: std::collections::HashSet<[u64; 2]> = moved_mesh
+        .nodes()
+        .iter()
+        .map(|p| [p.x.to_bits(), p.y.to_bits()])
+        .collect();
+    let far_nodes: Vec<&Vec2> = mesh.nodes().iter().filter(|p| far(p)).collect();
+    assert!(far_nodes.len() > 100);
+    for p in far_nodes {
+        assert!(
+            kept.contains(&[p.x.to_bits(), p.y.to_bits()]),
+            "{p:?} moved"
+        );
+    }
+    // Near the cloud the mesh did change: this is not one mesh twice.
+    assert_ne!(mesh.nodes().len(), moved_mesh.nodes().len());
+}

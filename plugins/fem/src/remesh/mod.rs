@@ -1,6 +1,17 @@
 //! Carrying the fluid over to a new mesh: interpolation of the nodal fields, a projection
-//! that restores the discrete continuity equation (`divergence`), and a solver on the new
-//! mesh (its own pattern and symbolic LU).
+//! that restores the discrete divergence the field had (`divergence`), and a solver on
+//! the new mesh (its own pattern and symbolic LU).
+//!
+//! The projection's target is the old field's own weak divergence ∫ N_a ∇·u, carried
+//! over as a density ([`carried_divergence`]), not zero: a PSPG-stabilised solution
+//! satisfies its Galerkin continuity only up to the stabilisation's term
+//! τ/ρ ∇N_a · (strong residual), which in a suspension (drag and pressure gradient
+//! balanced per element, not pointwise) is a large part of the flow. Forcing the
+//! Galerkin divergence to zero at each remesh took that part out of the flow every time
+//! (a settling suspension lost 7 % of its momentum over ten remeshes onto the very same
+//! mesh); carrying it over leaves a field on an unchanged mesh as it was, and the next
+//! Newton solve restores the stabilised continuity on a changed one as it does after
+//! any step.
 //!
 //! Remeshing replaces the solver between two accepted steps: the new solver has no saved
 //! state (`FemSolver::save` again before a step that may be retried), and its reaction
@@ -10,10 +21,10 @@
 //! ```ignore
 //! let mesh = GradedRectangle { .. }.mesh(&|x| field.size(x))?;
 //! let conditions = boundary::resolve(&mesh, &specs, "fluid")?;
-//! let (solver, report) = remesh::remesh(&old, mesh, conditions, &Continuity::default())?;
+//! let (solver, report) = remesh::remesh(&old, mesh, conditions)?;
 //! ```
-//! With grains, interpolate first, let the coupling prepare its terms on the new mesh
-//! from the interpolated velocity, then project with them ([`Continuity::grains`]).
+//! With grains the same transfer holds: the grains' solid flux is not projected, it is
+//! recomputed from the grains on the new mesh.
 
 pub mod divergence;
 
@@ -24,6 +35,7 @@ pub use divergence::{Continuity, ProjectionReport, project_divergence};
 
 use crate::assembly::Fields;
 use crate::boundary::Conditions;
+use crate::element::P1Triangle;
 use crate::projection::TriangleGrid;
 use crate::solver::FemSolver;
 
@@ -121,6 +133,36 @@ fn least_outside(grid: &TriangleGrid, p: Vec2, near: &mut Vec<usize>) -> usize {
     }
 }
 
+/// The old mesh's weak divergence b_a = ∫ N_a ∇·u of `velocity`, as a density b_a / V_a
+/// (V_a = Σ |T| / 3, the lumped volume) interpolated by `map` to the nodes of `new`,
+/// times their lumped volumes: the projection's source ([`Continuity::source`]).
+pub fn carried_divergence(old: &Mesh, velocity: &[Vec2], map: &NodeMap, new: &Mesh) -> Vec<f64> {
+    let (divergence, volume) = weak_divergence(old, velocity);
+    let density: Vec<f64> = divergence.iter().zip(&volume).map(|(b, v)| b / v).collect();
+    let (_, new_volume) = weak_divergence(new, &vec![Vec2::zeros(); new.nodes().len()]);
+    map.scalar(&density)
+        .iter()
+        .zip(&new_volume)
+        .map(|(d, v)| d * v)
+        .collect()
+}
+
+/// ∫ N_a ∇·u per node (P1: ∇·u is constant on each triangle, ∫_T N_a = |T| / 3) and the
+/// lumped volumes V_a.
+fn weak_divergence(mesh: &Mesh, velocity: &[Vec2]) -> (Vec<f64>, Vec<f64>) {
+    let n = mesh.nodes().len();
+    let (mut divergence, mut volume) = (vec![0.0; n], vec![0.0; n]);
+    for &nodes in mesh.triangles() {
+        let tri = P1Triangle::new(mesh.nodes(), nodes);
+        let div: f64 = (0..3).map(|b| tri.grad[b].dot(&velocity[nodes[b]])).sum();
+        for a in nodes {
+            divergence[a] += tri.area / 3.0 * div;
+            volume[a] += tri.area / 3.0;
+        }
+    }
+    (divergence, volume)
+}
+
 /// What a remeshing did.
 #[derive(Clone, Copy, Debug)]
 pub struct RemeshReport {
@@ -148,18 +190,21 @@ impl FemSolver {
     }
 }
 
-/// The whole transfer for a fluid whose continuity needs nothing from the new mesh but
-/// `continuity` (no grains, or grains whose terms on the new mesh are already known):
-/// interpolation, projection, and the solver on `mesh`.
+/// The whole transfer: interpolation, projection onto the carried divergence, and the
+/// solver on `mesh`.
 pub fn remesh(
     old: &FemSolver,
     mesh: Mesh,
     conditions: Conditions,
-    continuity: &Continuity<'_>,
 ) -> Result<(FemSolver, RemeshReport), String> {
     let map = NodeMap::new(&old.mesh, mesh.nodes());
     let mut fields = map.fields(&old.fields);
-    let projection = project_divergence(&mesh, &conditions, &mut fields, continuity)?;
+    let source = carried_divergence(&old.mesh, &old.fields.velocity, &map, &mesh);
+    let continuity = Continuity {
+        grains: None,
+        source: Some(&source),
+    };
+    let projection = project_divergence(&mesh, &conditions, &mut fields, &continuity)?;
     let solver = old.on_new_mesh(mesh, conditions, fields)?;
     Ok((
         solver,
