@@ -9,6 +9,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use sablier::{builtin_registry, load_case};
+use sablier_framework::output::{FolderMode, OutputFolder};
 
 /// Exit code of bad input: the case cannot run as written.
 const EXIT_INPUT: u8 = 2;
@@ -40,6 +41,9 @@ enum Command {
         /// Print nothing but errors.
         #[arg(long, short)]
         quiet: bool,
+        /// Write into a non-empty folder that Sablier did not write (its files stay).
+        #[arg(long)]
+        force: bool,
     },
     /// Check a case without running it.
     Check {
@@ -73,6 +77,7 @@ fn main() -> ExitCode {
             out,
             overrides,
             quiet,
+            force,
         } => {
             let (_, mut sim) = match load_case(&case, &overrides) {
                 Ok(loaded) => loaded,
@@ -83,9 +88,20 @@ fn main() -> ExitCode {
             };
             let out = out
                 .unwrap_or_else(|| PathBuf::from("out").join(case.file_stem().unwrap_or_default()));
+            let mode = match force {
+                true => FolderMode::Force,
+                false => FolderMode::Fresh,
+            };
+            let folder = match OutputFolder::prepare(&out, mode) {
+                Ok(folder) => folder,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(EXIT_INPUT);
+                }
+            };
             let mut display = progress::Display::new(quiet, sim.settings.end_time);
             let result =
-                sablier_framework::run::run(&mut sim, &out, &case, &mut |p| display.update(p));
+                sablier_framework::run::run_in(&mut sim, folder, &case, &mut |p| display.update(p));
             display.finish();
             match result {
                 Ok(summary) => {

@@ -6,7 +6,8 @@ use std::time::Instant;
 
 use crate::broadphase::CellGrid;
 use crate::output::{
-    PvdCollection, SeriesWriter, SolverStatistics, Summary, fluid_vtu, grains_vtu, walls_vtu,
+    FolderMode, OutputFolder, PvdCollection, SeriesWriter, SolverStatistics, Summary, fluid_vtu,
+    grains_vtu, walls_vtu,
 };
 use crate::plugin::Observation;
 use crate::setup::Simulation;
@@ -33,6 +34,7 @@ struct Interval {
 }
 
 struct Outputs {
+    folder: OutputFolder,
     series: SeriesWriter,
     steps: Option<SeriesWriter>,
     grains_pvd: Option<PvdCollection>,
@@ -73,33 +75,46 @@ pub fn column_names(sim: &Simulation) -> Vec<String> {
     names
 }
 
-/// Runs `sim` to its end time, writing into `out_dir` (created if needed).
+/// Runs `sim` to its end time, writing into `out_dir` (created if needed), which must be
+/// empty or Sablier's own ([`OutputFolder`]).
 pub fn run(
     sim: &mut Simulation,
     out_dir: &Path,
     case_file: &Path,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Summary, RunError> {
+    let folder =
+        OutputFolder::prepare(out_dir, FolderMode::Fresh).map_err(|e| RunError::Stage {
+            stage: "output folder",
+            message: e.to_string(),
+        })?;
+    run_in(sim, folder, case_file, progress)
+}
+
+/// Runs `sim` to its end time, writing into the prepared `folder`.
+pub fn run_in(
+    sim: &mut Simulation,
+    mut folder: OutputFolder,
+    case_file: &Path,
+    progress: &mut dyn FnMut(Progress),
+) -> Result<Summary, RunError> {
     let started = Instant::now();
-    std::fs::create_dir_all(out_dir).map_err(|e| RunError::io(out_dir, e))?;
     let names = column_names(sim);
     let mut outputs = Outputs {
-        series: SeriesWriter::create(&out_dir.join("series.csv"), &names)?,
+        series: SeriesWriter::create(&folder.file("series.csv")?, &names)?,
         steps: match sim.settings.step_log {
             true => Some(SeriesWriter::create(
-                &out_dir.join("steps.csv"),
+                &folder.file("steps.csv")?,
                 &step_columns(),
             )?),
             false => None,
         },
-        grains_pvd: sim
-            .settings
-            .vtk
-            .then(|| PvdCollection::new(out_dir.join("grains.pvd"))),
+        grains_pvd: sim.settings.vtk.then(|| PvdCollection::new("grains")),
         walls_pvd: (sim.settings.vtk && !sim.state.walls.is_empty())
-            .then(|| PvdCollection::new(out_dir.join("walls.pvd"))),
+            .then(|| PvdCollection::new("walls")),
         fluid_pvd: (sim.settings.vtk && sim.fluid.as_ref().is_some_and(|f| f.frame().is_some()))
-            .then(|| PvdCollection::new(out_dir.join("fluid.pvd"))),
+            .then(|| PvdCollection::new("fluid")),
+        folder,
         grid: CellGrid::default(),
         pairs: Vec::new(),
         last_row: Vec::new(),
@@ -158,7 +173,7 @@ pub fn run(
             })
             .collect(),
     };
-    summary.write(&out_dir.join("summary.json"))?;
+    summary.write(&outputs.folder.file("summary.json")?)?;
     result.map(|()| summary)
 }
 
@@ -326,18 +341,19 @@ fn write_frame(
     outputs.series.row(&values)?;
     if let Some(pvd) = outputs.grains_pvd.as_mut() {
         pvd.add(
+            &mut outputs.folder,
             state.time,
             &grains_vtu(&state.grains, &ws.report.contacts_per_grain),
         )?;
     }
     if let Some(pvd) = outputs.walls_pvd.as_mut() {
-        pvd.add(state.time, &walls_vtu(&state.walls))?;
+        pvd.add(&mut outputs.folder, state.time, &walls_vtu(&state.walls))?;
     }
     if let (Some(pvd), Some(frame)) = (
         outputs.fluid_pvd.as_mut(),
         sim.fluid.as_ref().and_then(|f| f.frame()),
     ) {
-        pvd.add(state.time, &fluid_vtu(&frame))?;
+        pvd.add(&mut outputs.folder, state.time, &fluid_vtu(&frame))?;
     }
     outputs.last_row = outputs.names.iter().cloned().zip(values).collect();
     *interval = Interval::default();

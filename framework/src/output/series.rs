@@ -1,8 +1,8 @@
-//! `series.csv`: a header row, then one row per output time. Each row is flushed so a
-//! run that stops midway leaves a readable file.
+//! `series.csv`: a header row, then one row per output time. Each row goes to the file
+//! in one write, so a run that stops midway (killed included) leaves whole rows.
 
-use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::fs::{File, OpenOptions};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use crate::RunError;
@@ -10,8 +10,10 @@ use crate::plugin::Observation;
 
 pub struct SeriesWriter {
     path: PathBuf,
-    file: BufWriter<File>,
+    file: File,
     columns: usize,
+    /// Bytes written so far, header included: where a resumed run cuts the file.
+    pub length: u64,
 }
 
 impl SeriesWriter {
@@ -19,18 +21,50 @@ impl SeriesWriter {
         let file = File::create(path).map_err(|e| RunError::io(path, e))?;
         let mut writer = SeriesWriter {
             path: path.to_owned(),
-            file: BufWriter::new(file),
+            file,
             columns: names.len(),
+            length: 0,
         };
         let header = names.join(",");
         writer.line(&header)?;
         Ok(writer)
     }
 
+    /// Opens `path` to append after its first `length` bytes (the rows up to a
+    /// checkpoint); rows written after them are cut.
+    pub fn resume(path: &Path, columns: usize, length: u64) -> Result<Self, RunError> {
+        let file = OpenOptions::new()
+            .write(true)
+            .open(path)
+            .map_err(|e| RunError::io(path, e))?;
+        let io = |e| RunError::io(path, e);
+        if file.metadata().map_err(io)?.len() < length {
+            return Err(RunError::Stage {
+                stage: "resume",
+                message: format!(
+                    "{} is shorter than at the checkpoint ({length} bytes)",
+                    path.display()
+                ),
+            });
+        }
+        file.set_len(length).map_err(io)?;
+        let mut file = file;
+        std::io::Seek::seek(&mut file, std::io::SeekFrom::End(0)).map_err(io)?;
+        Ok(SeriesWriter {
+            path: path.to_owned(),
+            file,
+            columns,
+            length,
+        })
+    }
+
     fn line(&mut self, text: &str) -> Result<(), RunError> {
-        writeln!(self.file, "{text}")
-            .and_then(|_| self.file.flush())
-            .map_err(|e| RunError::io(&self.path, e))
+        let line = format!("{text}\n");
+        self.file
+            .write_all(line.as_bytes())
+            .map_err(|e| RunError::io(&self.path, e))?;
+        self.length += line.len() as u64;
+        Ok(())
     }
 
     /// Writes one row; numbers in Rust's shortest round-trip form.

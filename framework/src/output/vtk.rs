@@ -3,8 +3,9 @@
 //! complete.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
+use super::OutputFolder;
 use crate::RunError;
 use crate::model::{Grains, Wall, WallShape};
 use crate::plugin::FluidFrame;
@@ -171,32 +172,38 @@ pub fn fluid_vtu(frame: &FluidFrame<'_>) -> String {
     xml
 }
 
-/// A ParaView collection of frames, rewritten in full after each frame.
+/// A ParaView collection of frames `{stem}_NNNNN.vtu`, rewritten after each frame
+/// through a temporary file and a rename: after a kill at any moment it names only
+/// frames written in full.
 pub struct PvdCollection {
-    path: PathBuf,
-    frames: Vec<(f64, String)>,
+    stem: String,
+    pub frames: Vec<(f64, String)>,
 }
 
 impl PvdCollection {
-    pub fn new(path: PathBuf) -> Self {
+    /// The collection `{stem}.pvd`.
+    pub fn new(stem: &str) -> Self {
         PvdCollection {
-            path,
+            stem: stem.to_owned(),
             frames: Vec::new(),
         }
     }
 
-    /// Writes `contents` as `{stem}_{index}.vtu` beside the collection and lists it at `time`.
-    pub fn add(&mut self, time: f64, contents: &str) -> Result<(), RunError> {
-        let stem = self
-            .path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("frames")
-            .to_owned();
-        let name = format!("{stem}_{:05}.vtu", self.frames.len());
-        let dir = self.path.parent().unwrap_or(Path::new("."));
-        write_file(&dir.join(&name), contents)?;
+    /// Writes `contents` as `{stem}_{index}.vtu` in `folder` and lists it at `time`.
+    pub fn add(
+        &mut self,
+        folder: &mut OutputFolder,
+        time: f64,
+        contents: &str,
+    ) -> Result<(), RunError> {
+        let name = format!("{}_{:05}.vtu", self.stem, self.frames.len());
+        write_file(&folder.file(&name)?, contents)?;
         self.frames.push((time, name));
+        self.write_index(folder)
+    }
+
+    /// Rewrites `{stem}.pvd` from `frames`.
+    pub fn write_index(&self, folder: &mut OutputFolder) -> Result<(), RunError> {
         let mut xml = String::from(
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n",
         );
@@ -207,6 +214,9 @@ impl PvdCollection {
             );
         }
         xml.push_str("</Collection>\n</VTKFile>\n");
-        write_file(&self.path, &xml)
+        let path = folder.file(&format!("{}.pvd", self.stem))?;
+        let temporary = folder.file(&format!("{}.pvd.tmp", self.stem))?;
+        write_file(&temporary, &xml)?;
+        std::fs::rename(&temporary, &path).map_err(|e| RunError::io(&path, e))
     }
 }
