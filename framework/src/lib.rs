@@ -4,6 +4,7 @@
 pub mod broadphase;
 pub mod config;
 mod error;
+pub mod fingerprint;
 pub mod generate;
 pub mod model;
 pub mod observe;

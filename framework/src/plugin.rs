@@ -1,5 +1,6 @@
 //! The four plugin traits. The framework calls them; it depends on no implementation.
 
+use crate::fingerprint::Fingerprint;
 use crate::model::{Grains, Materials, Wall};
 use crate::state::State;
 use crate::{InputError, RunError, Vec2};
@@ -120,6 +121,10 @@ pub trait FluidSolver: Send {
     fn frame(&self) -> Option<FluidFrame<'_>> {
         None
     }
+
+    /// Adds the fluid's state (its mesh and fields, as bits) to the final state's hash in
+    /// `summary.json`. Default: nothing, for a solver without state.
+    fn fingerprint(&self, _hash: &mut Fingerprint) {}
 }
 
 /// The state of one grain in the fluid, for a drag law. `#[repr(C)]`: it is also the

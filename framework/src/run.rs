@@ -5,6 +5,7 @@ use std::path::Path;
 use std::time::Instant;
 
 use crate::broadphase::CellGrid;
+use crate::fingerprint::{Fingerprint, hash_state};
 use crate::output::{
     FolderMode, OutputFolder, PvdCollection, SeriesWriter, SolverStatistics, Summary, fluid_vtu,
     grains_vtu, walls_vtu,
@@ -164,6 +165,7 @@ pub fn run_in(
         grains: sim.state.grains.len(),
         grains_lost: sim.state.grains.lost_count(),
         solver: stats,
+        state_hash: format!("{:016x}", state_hash(sim, &ws)),
         final_observables: outputs
             .last_row
             .iter()
@@ -173,8 +175,18 @@ pub fn run_in(
             })
             .collect(),
     };
-    summary.write(&outputs.folder.file("summary.json")?)?;
+    summary.write(&mut outputs.folder)?;
     result.map(|()| summary)
+}
+
+/// The hash of `sim`'s state: the framework's part and the fluid's.
+pub fn state_hash(sim: &Simulation, ws: &StepWorkspace) -> u64 {
+    let mut hash = Fingerprint::default();
+    hash_state(&sim.state, ws, &mut hash);
+    if let Some(fluid) = &sim.fluid {
+        fluid.fingerprint(&mut hash);
+    }
+    hash.finish()
 }
 
 fn run_loop(

@@ -1,10 +1,9 @@
 //! `summary.json`: what ran, how long each stage took, how the solver did, where it ended.
 
-use std::collections::BTreeMap;
-use std::path::Path;
-
 use serde::Serialize;
+use std::collections::BTreeMap;
 
+use super::OutputFolder;
 use crate::RunError;
 use crate::setup::PluginChoice;
 use crate::step::StageTimes;
@@ -35,7 +34,7 @@ pub struct Summary {
     pub case: String,
     pub case_file: String,
     pub plugins: PluginChoice,
-    /// "completed" or "failed".
+    /// "completed", "failed" or "interrupted".
     pub status: String,
     pub error: Option<String>,
     pub steps: u64,
@@ -45,13 +44,20 @@ pub struct Summary {
     pub grains: usize,
     pub grains_lost: usize,
     pub solver: SolverStatistics,
+    /// FNV-1a hash of the final state's bits (`crate::fingerprint`), 16 hex digits: two
+    /// runs with the same hash ended in the same state.
+    pub state_hash: String,
     /// The last row of `series.csv` (numbers only).
     pub final_observables: BTreeMap<String, f64>,
 }
 
 impl Summary {
-    pub fn write(&self, path: &Path) -> Result<(), RunError> {
+    /// Writes `summary.json` through a temporary file and a rename: it is whole or absent.
+    pub fn write(&self, folder: &mut OutputFolder) -> Result<(), RunError> {
         let text = serde_json::to_string_pretty(self).expect("summary serialises");
-        std::fs::write(path, text + "\n").map_err(|e| RunError::io(path, e))
+        let path = folder.file("summary.json")?;
+        let temporary = folder.file("summary.json.tmp")?;
+        std::fs::write(&temporary, text + "\n").map_err(|e| RunError::io(&temporary, e))?;
+        std::fs::rename(&temporary, &path).map_err(|e| RunError::io(&path, e))
     }
 }

@@ -3,6 +3,7 @@
 
 pub mod assembly;
 pub mod boundary;
+pub mod checkpoint;
 pub mod coupling;
 pub mod element;
 pub mod expr;

@@ -1,6 +1,7 @@
 //! `fluid.solver = "fem"`: the case-file side of the solver and the `FluidSolver` trait.
 
 use sablier_framework::config::plugin_params;
+use sablier_framework::fingerprint::Fingerprint;
 use sablier_framework::registry::FluidSetup;
 use sablier_framework::{
     FluidCoupling, FluidFrame, FluidSolver, InputError, NodalField, Observation, RunError, State,
@@ -381,6 +382,10 @@ impl FluidSolver for FemFluid {
             let grains = grain_momentum(state);
             values.extend([fluid.x, fluid.y, grains.x, grains.y].map(Observation::Number));
         }
+    }
+
+    fn fingerprint(&self, hash: &mut Fingerprint) {
+        crate::checkpoint::fingerprint(&self.solver, hash);
     }
 
     fn frame(&self) -> Option<FluidFrame<'_>> {
