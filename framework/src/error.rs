@@ -80,8 +80,10 @@ pub enum RunError {
         residual: f64,
         tolerance: f64,
     },
-    #[error("grain {grain} has a non-finite {field} at t = {time:.6e} s (step {step})")]
+    #[error("{stage}: grain {grain} has a non-finite {field} at t = {time:.6e} s (step {step})")]
     NonFinite {
+        /// The stage of the step that produced it.
+        stage: &'static str,
         grain: usize,
         field: &'static str,
         time: f64,
@@ -100,6 +102,17 @@ pub enum RunError {
 }
 
 impl RunError {
+    /// The error with the time of the step it stopped, where its message lacks it.
+    pub fn at(self, time: f64, step: u64) -> Self {
+        match self {
+            RunError::Stage { stage, message } if !message.contains("t = ") => RunError::Stage {
+                stage,
+                message: format!("{message} (at t = {time:.6e} s, step {step})"),
+            },
+            other => other,
+        }
+    }
+
     pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
         RunError::Io {
             path: path.into(),

@@ -204,7 +204,7 @@ fn run_loop(
         let target = (frame as f64 * settings.output_every).min(settings.end_time);
         while sim.state.time < target {
             let remaining = target - sim.state.time;
-            let dt = step(sim, ws, remaining)?;
+            let dt = step(sim, ws, remaining).map_err(|e| e.at(sim.state.time, sim.state.steps))?;
             if dt == remaining {
                 sim.state.time = target;
             }

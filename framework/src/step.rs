@@ -176,6 +176,12 @@ pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, remaining: f64) -> Res
         add_contact_impulse(&sim.state, ws, dt);
         ws.fluid.left = if dt == span { 0.0 } else { ws.fluid.left - dt };
     }
+    if let Err(e) = check_velocities(&sim.state) {
+        // The frame the run leaves is the last good state, not the broken solve's.
+        sim.state.grains.velocity.clone_from(&ws.saved_velocity);
+        sim.state.grains.omega.clone_from(&ws.saved_omega);
+        return Err(e);
+    }
     integrate(&mut sim.state, dt)?;
     ws.times.integrate += lap(&mut clock);
     sim.scenario.after_step(&sim.state, &ws.report, dt);
@@ -262,6 +268,7 @@ fn advance_fluid(
             &mut ws.fluid,
         )?;
     }
+    check_fluid_force(&sim.state, &ws.coupling.force)?;
     ws.fluid.dt = dt;
     ws.fluid.left = dt;
     ws.fluid.ends_at_output = dt == remaining;
@@ -421,16 +428,33 @@ fn free_velocity(state: &mut State, dt: f64, coupling: Option<&FluidCoupling>) {
     }
 }
 
-/// Positions and walls advance; grains leaving the domain are counted lost.
-fn integrate(state: &mut State, dt: f64) -> Result<(), RunError> {
-    let grains = &mut state.grains;
-    for i in 0..grains.len() {
-        if grains.lost[i] {
-            continue;
-        }
+/// The fluid's force on each grain must be finite (a drag law or a fluid field gone
+/// non-finite shows here first): the run stops naming the grain.
+fn check_fluid_force(state: &State, force: &[Vec2]) -> Result<(), RunError> {
+    match force
+        .iter()
+        .position(|f| !(f.x.is_finite() && f.y.is_finite()))
+    {
+        None => Ok(()),
+        Some(i) => Err(RunError::NonFinite {
+            stage: "fluid step",
+            grain: i,
+            field: "fluid force",
+            time: state.time,
+            step: state.steps,
+        }),
+    }
+}
+
+/// Every grain still in the domain leaves the contact solve with a finite velocity and
+/// spin, checked before any moves so that the state left behind is whole.
+fn check_velocities(state: &State) -> Result<(), RunError> {
+    let grains = &state.grains;
+    for i in (0..grains.len()).filter(|&i| !grains.lost[i]) {
         let (v, w) = (grains.velocity[i], grains.omega[i]);
         if !(v.x.is_finite() && v.y.is_finite() && w.is_finite()) {
             return Err(RunError::NonFinite {
+                stage: "contact solve",
                 grain: i,
                 field: if w.is_finite() {
                     "velocity"
@@ -441,6 +465,19 @@ fn integrate(state: &mut State, dt: f64) -> Result<(), RunError> {
                 step: state.steps,
             });
         }
+    }
+    Ok(())
+}
+
+/// Positions and walls advance; grains leaving the domain are counted lost.
+fn integrate(state: &mut State, dt: f64) -> Result<(), RunError> {
+    let grains = &mut state.grains;
+    for i in 0..grains.len() {
+        if grains.lost[i] {
+            continue;
+        }
+        let v = grains.velocity[i];
+        let w = grains.omega[i];
         grains.position[i] += dt * v;
         grains.angle[i] += dt * w;
         if !state.domain.contains(grains.position[i]) {
@@ -449,6 +486,19 @@ fn integrate(state: &mut State, dt: f64) -> Result<(), RunError> {
     }
     for wall in &mut state.walls {
         wall.advance(dt);
+    }
+    if let Some(wall) = state.walls.iter().position(|w| {
+        crate::fingerprint::wall_pose(w)
+            .iter()
+            .any(|x| !x.is_finite())
+    }) {
+        return Err(RunError::Stage {
+            stage: "walls",
+            message: format!(
+                "wall `{}` has a non-finite position or motion at t = {:.6e} s (step {})",
+                state.walls[wall].name, state.time, state.steps
+            ),
+        });
     }
     state.time += dt;
     state.steps += 1;
