@@ -2,6 +2,7 @@
 
 mod compare;
 mod progress;
+mod signals;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -9,7 +10,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 use sablier::{builtin_registry, load_case};
+use sablier_framework::RunError;
 use sablier_framework::output::{FolderMode, OutputFolder};
+use sablier_framework::run::RunControl;
 
 /// Exit code of bad input: the case cannot run as written.
 const EXIT_INPUT: u8 = 2;
@@ -44,6 +47,9 @@ enum Command {
         /// Write into a non-empty folder that Sablier did not write (its files stay).
         #[arg(long)]
         force: bool,
+        /// Continue the run in OUT_DIR from its checkpoint, appending to its outputs.
+        #[arg(long, value_name = "OUT_DIR", conflicts_with_all = ["out", "force"])]
+        resume: Option<PathBuf>,
     },
     /// Check a case without running it.
     Check {
@@ -78,6 +84,7 @@ fn main() -> ExitCode {
             overrides,
             quiet,
             force,
+            resume,
         } => {
             let (_, mut sim) = match load_case(&case, &overrides) {
                 Ok(loaded) => loaded,
@@ -86,12 +93,15 @@ fn main() -> ExitCode {
                     return ExitCode::from(EXIT_INPUT);
                 }
             };
-            let out = out
-                .unwrap_or_else(|| PathBuf::from("out").join(case.file_stem().unwrap_or_default()));
-            let mode = match force {
-                true => FolderMode::Force,
-                false => FolderMode::Fresh,
+            let mode = match (&resume, force) {
+                (Some(_), _) => FolderMode::Resume,
+                (None, true) => FolderMode::Force,
+                (None, false) => FolderMode::Fresh,
             };
+            let out = resume
+                .clone()
+                .or(out)
+                .unwrap_or_else(|| PathBuf::from("out").join(case.file_stem().unwrap_or_default()));
             let folder = match OutputFolder::prepare(&out, mode) {
                 Ok(folder) => folder,
                 Err(e) => {
@@ -100,10 +110,30 @@ fn main() -> ExitCode {
                 }
             };
             let mut display = progress::Display::new(quiet, sim.settings.end_time);
+            signals::install();
+            let control = RunControl {
+                resume: resume.is_some(),
+                interrupt: Some(&signals::INTERRUPT),
+            };
             let result =
-                sablier_framework::run::run_in(&mut sim, folder, &case, &mut |p| display.update(p));
+                sablier_framework::run::run_in(&mut sim, folder, &case, &control, &mut |p| {
+                    display.update(p)
+                });
             display.finish();
             match result {
+                Err(RunError::Input(e)) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(EXIT_INPUT)
+                }
+                Ok(summary) if summary.status == "interrupted" => {
+                    eprintln!(
+                        "interrupted at t = {} s: checkpoint and summary written to {}; continue with --resume {}",
+                        summary.simulated_time,
+                        out.display(),
+                        out.display()
+                    );
+                    ExitCode::from(signals::exit_code())
+                }
                 Ok(summary) => {
                     if !quiet {
                         println!(

@@ -94,6 +94,9 @@ pub enum RunError {
         stage: &'static str,
         message: String,
     },
+    /// Input refused once the run had started (a checkpoint that cannot be resumed).
+    #[error("{0}")]
+    Input(InputError),
     #[error("writing {path}: {source}")]
     Io {
         path: PathBuf,

@@ -61,6 +61,18 @@ pub trait ContactSolver: Send {
     /// The step just solved was rejected and will be solved again with a smaller dt:
     /// forget what it would have carried to the next step (warm start).
     fn reject_step(&mut self) {}
+
+    /// The state this plugin carries from step to step, for a checkpoint taken at an
+    /// output time; `None` (the default): it keeps none it can save, and a resumed run
+    /// starts it afresh (and warns that bits may then differ).
+    fn save_state(&self) -> Option<Vec<u8>> {
+        None
+    }
+
+    /// Sets the state from `save_state`'s bytes, in a plugin built from the same case.
+    fn load_state(&mut self, _bytes: &[u8]) -> Result<(), String> {
+        Err("this plugin cannot load a checkpoint".into())
+    }
 }
 
 /// What the grains and the fluid exchange over one fluid step.
@@ -125,6 +137,18 @@ pub trait FluidSolver: Send {
     /// Adds the fluid's state (its mesh and fields, as bits) to the final state's hash in
     /// `summary.json`. Default: nothing, for a solver without state.
     fn fingerprint(&self, _hash: &mut Fingerprint) {}
+
+    /// The state this plugin carries from step to step, for a checkpoint taken at an
+    /// output time; `None` (the default): it keeps none it can save, and a resumed run
+    /// starts it afresh (and warns that bits may then differ).
+    fn save_state(&self) -> Option<Vec<u8>> {
+        None
+    }
+
+    /// Sets the state from `save_state`'s bytes, in a plugin built from the same case.
+    fn load_state(&mut self, _bytes: &[u8]) -> Result<(), String> {
+        Err("this plugin cannot load a checkpoint".into())
+    }
 }
 
 /// The state of one grain in the fluid, for a drag law. `#[repr(C)]`: it is also the
@@ -209,4 +233,16 @@ pub trait Scenario: Send {
 
     /// One value per name, at an output time.
     fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
+
+    /// The state this plugin carries from step to step, for a checkpoint taken at an
+    /// output time; `None` (the default): it keeps none it can save, and a resumed run
+    /// starts it afresh (and warns that bits may then differ).
+    fn save_state(&self) -> Option<Vec<u8>> {
+        None
+    }
+
+    /// Sets the state from `save_state`'s bytes, in a plugin built from the same case.
+    fn load_state(&mut self, _bytes: &[u8]) -> Result<(), String> {
+        Err("this plugin cannot load a checkpoint".into())
+    }
 }

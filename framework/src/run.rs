@@ -2,9 +2,11 @@
 //! readable last frame and a summary that says what went wrong.
 
 use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use crate::broadphase::CellGrid;
+use crate::checkpoint::{self, OutputMarks};
 use crate::fingerprint::{Fingerprint, hash_state};
 use crate::output::{
     FolderMode, OutputFolder, PvdCollection, SeriesWriter, SolverStatistics, Summary, fluid_vtu,
@@ -36,6 +38,8 @@ struct Interval {
 
 struct Outputs {
     folder: OutputFolder,
+    /// Where the outputs were at the last checkpoint (or the resumed one).
+    marks: OutputMarks,
     series: SeriesWriter,
     steps: Option<SeriesWriter>,
     grains_pvd: Option<PvdCollection>,
@@ -89,32 +93,66 @@ pub fn run(
             stage: "output folder",
             message: e.to_string(),
         })?;
-    run_in(sim, folder, case_file, progress)
+    run_in(sim, folder, case_file, &RunControl::default(), progress)
 }
 
-/// Runs `sim` to its end time, writing into the prepared `folder`.
+/// How a run starts and when it stops early.
+#[derive(Default)]
+pub struct RunControl<'a> {
+    /// Continue from the output folder's checkpoint (`--resume`).
+    pub resume: bool,
+    /// Raised by a signal: the run goes on to the next output time, writes a checkpoint
+    /// there and stops with `"status": "interrupted"`.
+    pub interrupt: Option<&'a AtomicBool>,
+}
+
+/// Runs `sim` to its end time, writing into the prepared `folder`. A checkpoint that
+/// cannot be resumed is `RunError::Input`, and nothing is written.
 pub fn run_in(
     sim: &mut Simulation,
     mut folder: OutputFolder,
     case_file: &Path,
+    control: &RunControl<'_>,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<Summary, RunError> {
     let started = Instant::now();
+    let mut ws = StepWorkspace::default();
+    let resume = match control.resume {
+        true => Some(checkpoint::read(&folder.path, sim, &mut ws).map_err(RunError::Input)?),
+        false => None,
+    };
     let names = column_names(sim);
+    let marks = resume.as_ref().map(|r| r.marks.clone()).unwrap_or_default();
+    let series = |folder: &mut OutputFolder, name: &str, columns: &[String], length: u64| {
+        let path = folder.file(name)?;
+        match resume.is_some() {
+            true => SeriesWriter::resume(&path, columns.len(), length),
+            false => SeriesWriter::create(&path, columns),
+        }
+    };
+    let pvd = |on: bool, stem: &str, k: usize| {
+        on.then(|| PvdCollection::resumed(stem, marks.pvd[k].clone()))
+    };
+    let vtk = sim.settings.vtk;
     let mut outputs = Outputs {
-        series: SeriesWriter::create(&folder.file("series.csv")?, &names)?,
+        series: series(&mut folder, "series.csv", &names, marks.series_length)?,
         steps: match sim.settings.step_log {
-            true => Some(SeriesWriter::create(
-                &folder.file("steps.csv")?,
+            true => Some(series(
+                &mut folder,
+                "steps.csv",
                 &step_columns(),
+                marks.steps_length,
             )?),
             false => None,
         },
-        grains_pvd: sim.settings.vtk.then(|| PvdCollection::new("grains")),
-        walls_pvd: (sim.settings.vtk && !sim.state.walls.is_empty())
-            .then(|| PvdCollection::new("walls")),
-        fluid_pvd: (sim.settings.vtk && sim.fluid.as_ref().is_some_and(|f| f.frame().is_some()))
-            .then(|| PvdCollection::new("fluid")),
+        grains_pvd: pvd(vtk, "grains", 0),
+        walls_pvd: pvd(vtk && !sim.state.walls.is_empty(), "walls", 1),
+        fluid_pvd: pvd(
+            vtk && sim.fluid.as_ref().is_some_and(|f| f.frame().is_some()),
+            "fluid",
+            2,
+        ),
+        marks,
         folder,
         grid: CellGrid::default(),
         pairs: Vec::new(),
@@ -122,10 +160,15 @@ pub fn run_in(
         names,
         max_penetration: 0.0,
     };
-    let mut ws = StepWorkspace::default();
+    for pvd in [&outputs.grains_pvd, &outputs.walls_pvd, &outputs.fluid_pvd]
+        .into_iter()
+        .flatten()
+    {
+        pvd.write_index(&mut outputs.folder)?;
+    }
     ws.report
         .reset(sim.state.grains.len(), sim.state.walls.len());
-    let mut stats = SolverStatistics::default();
+    let mut stats = resume.map(|r| r.stats).unwrap_or_default();
     let mut interval = Interval::default();
     let result = run_loop(
         sim,
@@ -133,9 +176,10 @@ pub fn run_in(
         &mut outputs,
         &mut interval,
         &mut stats,
+        control,
         progress,
     );
-    if result.is_err() {
+    if result.is_err() && !matches!(result, Err(RunError::Input(_))) {
         // The state is the last accepted one: write it so the failure can be inspected.
         let _ = write_frame(sim, &mut ws, &mut outputs, &mut interval);
     }
@@ -151,10 +195,10 @@ pub fn run_in(
         case: sim.settings.name.clone(),
         case_file: case_file.display().to_string(),
         plugins: sim.plugins.clone(),
-        status: if result.is_ok() {
-            "completed"
-        } else {
-            "failed"
+        status: match result {
+            Ok(Ending::Completed) => "completed",
+            Ok(Ending::Interrupted) => "interrupted",
+            Err(_) => "failed",
         }
         .into(),
         error: result.as_ref().err().map(|e| e.to_string()),
@@ -176,7 +220,14 @@ pub fn run_in(
             .collect(),
     };
     summary.write(&mut outputs.folder)?;
-    result.map(|()| summary)
+    result.map(|_| summary)
+}
+
+/// How a run loop ended.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Ending {
+    Completed,
+    Interrupted,
 }
 
 /// The hash of `sim`'s state: the framework's part and the fluid's.
@@ -195,12 +246,19 @@ fn run_loop(
     outputs: &mut Outputs,
     interval: &mut Interval,
     stats: &mut SolverStatistics,
+    control: &RunControl<'_>,
     progress: &mut dyn FnMut(Progress),
-) -> Result<(), RunError> {
+) -> Result<Ending, RunError> {
     let settings = sim.settings.clone();
-    write_frame(sim, ws, outputs, interval)?;
+    let first = match control.resume {
+        true => outputs.marks.frame,
+        false => {
+            write_frame(sim, ws, outputs, interval)?;
+            1
+        }
+    };
     let frames = (settings.end_time / settings.output_every - 1e-9).ceil() as u64;
-    for frame in 1..=frames {
+    for frame in first..=frames {
         let target = (frame as f64 * settings.output_every).min(settings.end_time);
         while sim.state.time < target {
             let remaining = target - sim.state.time;
@@ -220,8 +278,32 @@ fn run_loop(
             end_time: settings.end_time,
             steps: sim.state.steps,
         });
+        let interrupted = control.interrupt.is_some_and(|i| i.load(Ordering::SeqCst));
+        // Not at an end time that cut the last output interval short: a longer run would
+        // not pass through that state, and its resume would differ from it.
+        let regular = target == frame as f64 * settings.output_every;
+        let due = regular
+            && settings.checkpoint_every.is_some_and(|every| {
+                sim.state.time >= outputs.marks.checkpoint_time + every * (1.0 - 1e-9)
+            });
+        if (interrupted && regular) || due {
+            outputs.marks.frame = frame + 1;
+            outputs.marks.series_length = outputs.series.length;
+            outputs.marks.steps_length = outputs.steps.as_ref().map_or(0, |s| s.length);
+            outputs.marks.checkpoint_time = sim.state.time;
+            for (k, pvd) in [&outputs.grains_pvd, &outputs.walls_pvd, &outputs.fluid_pvd]
+                .into_iter()
+                .enumerate()
+            {
+                outputs.marks.pvd[k] = pvd.as_ref().map(|p| p.frames.clone()).unwrap_or_default();
+            }
+            checkpoint::write(sim, ws, stats, &outputs.marks, &mut outputs.folder)?;
+        }
+        if interrupted && frame < frames {
+            return Ok(Ending::Interrupted);
+        }
     }
-    Ok(())
+    Ok(Ending::Completed)
 }
 
 /// Overlap beyond this fraction of the smallest radius means the contact solution is

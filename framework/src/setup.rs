@@ -54,6 +54,11 @@ pub struct RunSettings {
     pub retry_dt_growth: Option<f64>,
     pub vtk: bool,
     pub step_log: bool,
+    /// `case.checkpoint_every` (s); None when off.
+    pub checkpoint_every: Option<f64>,
+    /// The case's hash after `--set`, less its end time and output settings
+    /// (`crate::checkpoint::case_hash`): a checkpoint of another case is refused.
+    pub case_hash: u64,
 }
 
 /// Names of the chosen plugins, for the summary.
@@ -118,7 +123,9 @@ fn finite_above(value: f64, bound: f64, key: &str, rule: &str) -> Result<f64, In
 pub fn build(source: &CaseSource, registry: &Registry) -> Result<Simulation, InputError> {
     let case = source.parse()?;
     let case_dir = source.path.parent().unwrap_or(std::path::Path::new("."));
-    assemble(case, registry, case_dir).map_err(|e| source.locate_error(e))
+    let mut sim = assemble(case, registry, case_dir).map_err(|e| source.locate_error(e))?;
+    sim.settings.case_hash = crate::checkpoint::case_hash(&source.text);
+    Ok(sim)
 }
 
 fn fluid_dt(fluid_dt: Option<f64>, dt_max: f64) -> Result<f64, InputError> {
@@ -156,6 +163,11 @@ fn assemble(
             .transpose()?,
         vtk: section.vtk,
         step_log: section.step_log,
+        checkpoint_every: section
+            .checkpoint_every
+            .map(|every| positive(every, "case.checkpoint_every"))
+            .transpose()?,
+        case_hash: 0,
     };
     let mut scenario_table = case.scenario.clone().unwrap_or_default();
     let scenario_name = plugin_name(&mut scenario_table, "scenario", "kind", Some("scene"))?;

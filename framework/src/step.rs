@@ -36,7 +36,7 @@ pub struct StepWorkspace {
     /// With `case.retry_dt_growth`: the longest dt the contact solve is trusted with,
     /// the dt of the last step it converged on only after a retry, grown by that
     /// factor per step since. None until a solve fails.
-    converged_dt: Option<f64>,
+    pub(crate) converged_dt: Option<f64>,
 }
 
 /// Where the grains are within the current fluid step.
@@ -46,11 +46,11 @@ pub struct FluidStep {
     pub dt: f64,
     /// Its part not yet covered by grain sub-steps (s); 0: the next grain step starts a
     /// new fluid step.
-    left: f64,
+    pub(crate) left: f64,
     /// The fluid step ends on the next output time.
-    ends_at_output: bool,
+    pub(crate) ends_at_output: bool,
     /// Contact impulse on each grain over the fluid step so far (N s per unit depth).
-    contact_impulse: Vec<Vec2>,
+    pub(crate) contact_impulse: Vec<Vec2>,
     /// Fluid steps retried with dt / 2.
     pub retries: u64,
     /// Fluid steps taken.

@@ -76,6 +76,10 @@ pub struct CaseSection {
     /// and residual. Default: false.
     #[serde(default)]
     pub step_log: bool,
+    /// Simulated seconds between checkpoints (`checkpoint.bin`, taken at the first output
+    /// time at least this long after the last). Default: none (off).
+    #[serde(default)]
+    pub checkpoint_every: Option<f64>,
 }
 
 fn default_inertia() -> InertiaModel {

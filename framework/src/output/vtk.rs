@@ -189,6 +189,14 @@ impl PvdCollection {
         }
     }
 
+    /// The collection `{stem}.pvd` as a checkpoint left it.
+    pub fn resumed(stem: &str, frames: Vec<(f64, String)>) -> Self {
+        PvdCollection {
+            stem: stem.to_owned(),
+            frames,
+        }
+    }
+
     /// Writes `contents` as `{stem}_{index}.vtu` in `folder` and lists it at `time`.
     pub fn add(
         &mut self,

@@ -388,6 +388,18 @@ impl FluidSolver for FemFluid {
         crate::checkpoint::fingerprint(&self.solver, hash);
     }
 
+    /// A remeshed fluid's mesh is not saved yet: it keeps no checkpoint state.
+    fn save_state(&self) -> Option<Vec<u8>> {
+        self.follower
+            .is_none()
+            .then(|| crate::checkpoint::save(&self.solver, self.steps))
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.steps = crate::checkpoint::load(&mut self.solver, bytes)?;
+        Ok(())
+    }
+
     fn frame(&self) -> Option<FluidFrame<'_>> {
         let f = &self.solver.fields;
         Some(FluidFrame {

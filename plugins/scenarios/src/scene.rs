@@ -42,4 +42,13 @@ impl Scenario for Scene {
         values.push(Observation::Number(potential));
         values.push(Observation::Number(max_speed));
     }
+
+    /// A scene keeps no state between steps.
+    fn save_state(&self) -> Option<Vec<u8>> {
+        Some(Vec::new())
+    }
+
+    fn load_state(&mut self, _bytes: &[u8]) -> Result<(), String> {
+        Ok(())
+    }
 }

@@ -4,6 +4,8 @@
 
 mod regime;
 
+use sablier_framework::checkpoint::codec::{Decoder, Encoder};
+
 use serde::Deserialize;
 
 use sablier_framework::config::plugin_params;
@@ -256,6 +258,22 @@ impl Scenario for Drum {
         ));
         values.push(Observation::Number(self.omega));
         self.meter.observe(state, values);
+    }
+
+    /// The regime meter's turn angles and flight times (ω and the walls' motion are in
+    /// the framework's part).
+    fn save_state(&self) -> Option<Vec<u8>> {
+        let mut e = Encoder::default();
+        e.f64(self.omega);
+        self.meter.save(&mut e);
+        Some(e.bytes)
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let mut d = Decoder::new(bytes);
+        self.omega = d.f64()?;
+        self.meter.load(&mut d)?;
+        d.finish()
     }
 }
 

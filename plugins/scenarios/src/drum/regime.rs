@@ -12,6 +12,7 @@
 //! - `angle_of_repose`: angle from the vertical of the bed's centroid seen from the
 //!   drum's centre, which for a flat free surface equals the surface's slope.
 
+use sablier_framework::checkpoint::codec::{Decoder, Encoder};
 use sablier_framework::model::perp;
 use sablier_framework::{ContactReport, Observation, State, Vec2};
 
@@ -41,6 +42,32 @@ pub struct RegimeMeter {
 }
 
 impl RegimeMeter {
+    /// What the meter carries across outputs, for a checkpoint.
+    pub fn save(&self, e: &mut Encoder) {
+        e.f64(self.period);
+        e.f64s(&self.turn_angle);
+        e.bools(&self.turned_with_drum);
+        e.f64(self.turn_elapsed);
+        e.f64s(&self.flight);
+        e.f64(self.interval);
+        e.f64(self.free_flight_time);
+        e.f64(self.flight_time);
+        e.f64(self.flowing_min);
+    }
+
+    pub fn load(&mut self, d: &mut Decoder) -> Result<(), String> {
+        self.period = d.f64()?;
+        self.turn_angle = d.f64s()?;
+        self.turned_with_drum = d.bools()?;
+        self.turn_elapsed = d.f64()?;
+        self.flight = d.f64s()?;
+        self.interval = d.f64()?;
+        self.free_flight_time = d.f64()?;
+        self.flight_time = d.f64()?;
+        self.flowing_min = d.f64()?;
+        Ok(())
+    }
+
     pub fn new(grains: usize, omega: f64, radius: f64, gravity: f64, tolerance: f64) -> Self {
         RegimeMeter {
             omega,
