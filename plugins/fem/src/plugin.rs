@@ -1,6 +1,7 @@
 //! `fluid.solver = "fem"`: the case-file side of the solver and the `FluidSolver` trait.
 
 use sablier_framework::config::plugin_params;
+use sablier_framework::fingerprint::Fingerprint;
 use sablier_framework::registry::FluidSetup;
 use sablier_framework::{
     FluidCoupling, FluidFrame, FluidSolver, InputError, NodalField, Observation, RunError, State,
@@ -381,6 +382,22 @@ impl FluidSolver for FemFluid {
             let grains = grain_momentum(state);
             values.extend([fluid.x, fluid.y, grains.x, grains.y].map(Observation::Number));
         }
+    }
+
+    fn fingerprint(&self, hash: &mut Fingerprint) {
+        crate::checkpoint::fingerprint(&self.solver, hash);
+    }
+
+    /// A remeshed fluid's mesh is not saved yet: it keeps no checkpoint state.
+    fn save_state(&self) -> Option<Vec<u8>> {
+        self.follower
+            .is_none()
+            .then(|| crate::checkpoint::save(&self.solver, self.steps))
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.steps = crate::checkpoint::load(&mut self.solver, bytes)?;
+        Ok(())
     }
 
     fn frame(&self) -> Option<FluidFrame<'_>> {
