@@ -15,6 +15,8 @@ pub fn builtin_registry() -> Registry {
     sablier_drag::register(&mut registry);
     sablier_rapier::register(&mut registry);
     sablier_scenarios::register(&mut registry);
+    registry.default_contact = Some("nscd");
+    registry.default_scenario = Some("scene");
     registry
 }
 

@@ -9,7 +9,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use sablier::framework::config::{CaseSource, Override};
-use sablier::framework::registry::{ContactSetup, DragSetup};
+use sablier::framework::registry::{ContactSetup, DragSetup, Factory};
 use sablier::framework::{
     ContactProblem, ContactReport, ContactSolver, DragError, DragInput, DragLaw, InputError,
     RunError,
@@ -71,8 +71,12 @@ fn nan_contact(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, Input
 /// Runs `case` with `sets` and the stand-ins registered; the error and the folder.
 fn run_failing(case: &str, sets: &[&str], label: &str) -> (RunError, std::path::PathBuf) {
     let mut registry = sablier::builtin_registry();
-    registry.add_drag("nan-after", "test stand-in", nan_drag);
-    registry.add_contact("nan-contact", "test stand-in", nan_contact);
+    registry.add("nan-after", "test stand-in", Factory::Drag(nan_drag));
+    registry.add(
+        "nan-contact",
+        "test stand-in",
+        Factory::Contact(nan_contact),
+    );
     let overrides: Vec<Override> = sets.iter().map(|s| Override::parse(s).unwrap()).collect();
     let source = CaseSource::read(&common::case(case), &overrides).unwrap();
     let mut sim = sablier::framework::build(&source, &registry).unwrap();

@@ -8,7 +8,7 @@ use std::path::Path;
 
 use sablier::builtin_registry;
 use sablier::framework::config::CaseSource;
-use sablier::framework::registry::ContactSetup;
+use sablier::framework::registry::{ContactSetup, Factory};
 use sablier::framework::step::{StepWorkspace, step};
 use sablier::framework::{ContactProblem, ContactReport, ContactSolver, InputError};
 
@@ -52,7 +52,11 @@ material = "glass"
 /// Retries and accepted dts over `steps` steps, with `growth` if given.
 fn run_steps(growth: Option<f64>, steps: usize) -> (u64, Vec<f64>) {
     let mut registry = builtin_registry();
-    registry.add_contact("small-steps-only", "test stand-in", small_steps_only);
+    registry.add(
+        "small-steps-only",
+        "test stand-in",
+        Factory::Contact(small_steps_only),
+    );
     let text = match growth {
         Some(g) => CASE.replace(
             "dt_max = 1e-3",

@@ -54,74 +54,74 @@ pub struct Entry<F> {
     pub factory: F,
 }
 
-/// The plugins a binary offers, by family.
+/// One plugin's constructor, tagged with its family.
+pub enum Factory {
+    Contact(ContactFactory),
+    Fluid(FluidFactory),
+    Drag(DragFactory),
+    Scenario(ScenarioFactory),
+}
+
+/// The plugins a binary offers, by family, and the ones a case gets when it names none.
 #[derive(Default)]
 pub struct Registry {
     pub contact: BTreeMap<&'static str, Entry<ContactFactory>>,
     pub fluid: BTreeMap<&'static str, Entry<FluidFactory>>,
     pub drag: BTreeMap<&'static str, Entry<DragFactory>>,
     pub scenario: BTreeMap<&'static str, Entry<ScenarioFactory>>,
+    /// The contact solver of a case without `contact.solver`. Default: none, the key is
+    /// then required.
+    pub default_contact: Option<&'static str>,
+    /// The scenario of a case without `scenario.kind`. Default: none, the key is then
+    /// required.
+    pub default_scenario: Option<&'static str>,
 }
 
 /// The fluid name that builds nothing: a dry scene pays nothing for the fluid.
 pub const NO_FLUID: &str = "none";
 
 impl Registry {
-    pub fn add_contact(
-        &mut self,
-        name: &'static str,
-        description: &'static str,
-        factory: ContactFactory,
-    ) {
-        self.contact.insert(
-            name,
-            Entry {
-                description,
-                factory,
-            },
-        );
-    }
-    pub fn add_fluid(
-        &mut self,
-        name: &'static str,
-        description: &'static str,
-        factory: FluidFactory,
-    ) {
-        self.fluid.insert(
-            name,
-            Entry {
-                description,
-                factory,
-            },
-        );
-    }
-    pub fn add_drag(
-        &mut self,
-        name: &'static str,
-        description: &'static str,
-        factory: DragFactory,
-    ) {
-        self.drag.insert(
-            name,
-            Entry {
-                description,
-                factory,
-            },
-        );
-    }
-    pub fn add_scenario(
-        &mut self,
-        name: &'static str,
-        description: &'static str,
-        factory: ScenarioFactory,
-    ) {
-        self.scenario.insert(
-            name,
-            Entry {
-                description,
-                factory,
-            },
-        );
+    /// Registers `factory` under `name` in its family (a later one of the same name
+    /// replaces it).
+    pub fn add(&mut self, name: &'static str, description: &'static str, factory: Factory) {
+        match factory {
+            Factory::Contact(factory) => {
+                self.contact.insert(
+                    name,
+                    Entry {
+                        description,
+                        factory,
+                    },
+                );
+            }
+            Factory::Fluid(factory) => {
+                self.fluid.insert(
+                    name,
+                    Entry {
+                        description,
+                        factory,
+                    },
+                );
+            }
+            Factory::Drag(factory) => {
+                self.drag.insert(
+                    name,
+                    Entry {
+                        description,
+                        factory,
+                    },
+                );
+            }
+            Factory::Scenario(factory) => {
+                self.scenario.insert(
+                    name,
+                    Entry {
+                        description,
+                        factory,
+                    },
+                );
+            }
+        }
     }
 }
 

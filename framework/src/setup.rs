@@ -170,7 +170,12 @@ fn assemble(
         case_hash: 0,
     };
     let mut scenario_table = case.scenario.clone().unwrap_or_default();
-    let scenario_name = plugin_name(&mut scenario_table, "scenario", "kind", Some("scene"))?;
+    let scenario_name = plugin_name(
+        &mut scenario_table,
+        "scenario",
+        "kind",
+        registry.default_scenario,
+    )?;
     let entry = lookup(&registry.scenario, "scenario.kind", &scenario_name)?;
     let mut scenario = (entry.factory)(&scenario_table)?;
     let case_gravity = Vec2::from(section.gravity);
@@ -299,7 +304,12 @@ fn build_contact(
     min_radius: f64,
 ) -> Result<(Box<dyn ContactSolver>, String), InputError> {
     let mut contact_table = case.contact.clone().unwrap_or_default();
-    let contact_name = plugin_name(&mut contact_table, "contact", "solver", Some("nscd"))?;
+    let contact_name = plugin_name(
+        &mut contact_table,
+        "contact",
+        "solver",
+        registry.default_contact,
+    )?;
     let chosen = lookup(&registry.contact, "contact.solver", &contact_name)?;
     for (key, value) in &contact_table {
         if !(registry.contact.contains_key(key.as_str()) && value.is_table()) {

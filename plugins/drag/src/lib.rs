@@ -80,61 +80,61 @@ pub mod resolved;
 pub mod voidage;
 
 use sablier_framework::Registry;
-use sablier_framework::registry::DRAG_LIBRARY;
+use sablier_framework::registry::{DRAG_LIBRARY, Factory};
 
 use law::build;
 
 /// Registers the built-in laws and the library loader.
 pub fn register(registry: &mut Registry) {
-    registry.add_drag(
+    registry.add(
         "stokes",
         "isolated sphere, Stokes (1851): β = 18 μ/d²",
-        build::<isolated::Stokes>,
+        Factory::Drag(build::<isolated::Stokes>),
     );
-    registry.add_drag(
+    registry.add(
         "schiller-naumann",
         "isolated sphere, Schiller & Naumann (1933): interstitial Re",
-        build::<isolated::SchillerNaumann>,
+        Factory::Drag(build::<isolated::SchillerNaumann>),
     );
-    registry.add_drag(
+    registry.add(
         "di-felice",
         "Di Felice (1994) voidage function ε^(−χ), superficial Re",
-        build::<voidage::DiFelice>,
+        Factory::Drag(build::<voidage::DiFelice>),
     );
-    registry.add_drag(
+    registry.add(
         "wen-yu",
         "Wen & Yu (1966), ε^(−3.65), superficial Re",
-        build::<voidage::WenYu>,
+        Factory::Drag(build::<voidage::WenYu>),
     );
-    registry.add_drag(
+    registry.add(
         "ergun",
         "Ergun (1952) packed-bed drag, superficial Re",
-        build::<voidage::Ergun>,
+        Factory::Drag(build::<voidage::Ergun>),
     );
-    registry.add_drag(
+    registry.add(
         "gidaspow",
         "Gidaspow (1994): Ergun for ε < 0.8, Wen & Yu above",
-        build::<voidage::Gidaspow>,
+        Factory::Drag(build::<voidage::Gidaspow>),
     );
-    registry.add_drag(
+    registry.add(
         "beetstra",
         "Beetstra, van der Hoef & Kuipers (2007) lattice-Boltzmann fit, superficial Re",
-        build::<resolved::Beetstra>,
+        Factory::Drag(build::<resolved::Beetstra>),
     );
-    registry.add_drag(
+    registry.add(
         "tenneti",
         "Tenneti, Garg & Subramaniam (2011) immersed-boundary fit, superficial Re",
-        build::<resolved::Tenneti>,
+        Factory::Drag(build::<resolved::Tenneti>),
     );
-    registry.add_drag(
+    registry.add(
         "migflow",
         "the 2D drag MigFlow 1.4 computes (γ = f μ/2), interstitial Re",
-        build::<migflow::MigFlow>,
+        Factory::Drag(build::<migflow::MigFlow>),
     );
-    registry.add_drag(
+    registry.add(
         DRAG_LIBRARY,
         "a law from a shared library: law = { library = \"...\", name = \"...\" }",
-        library::build,
+        Factory::Drag(library::build),
     );
 }
 

@@ -24,11 +24,10 @@ pub mod observe;
 pub mod plugin;
 
 use sablier_framework::Registry;
+use sablier_framework::registry::Factory;
 
 pub fn register(registry: &mut Registry) {
-    registry.add_fluid(
+    registry.add(
         "fem",
-        "stabilised P1-P1 volume-averaged Navier–Stokes (SUPG/PSPG/LSIC), implicit Euler, Newton, faer LU",
-        plugin::build,
-    );
+        "stabilised P1-P1 volume-averaged Navier–Stokes (SUPG/PSPG/LSIC), implicit Euler, Newton, faer LU", Factory::Fluid(plugin::build));
 }

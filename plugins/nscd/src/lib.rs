@@ -10,7 +10,7 @@ mod warm;
 mod worklist;
 
 use sablier_framework::config::plugin_params;
-use sablier_framework::registry::ContactSetup;
+use sablier_framework::registry::{ContactSetup, Factory};
 use sablier_framework::{ContactSolver, InputError, Registry};
 
 pub use params::{
@@ -70,9 +70,9 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
 }
 
 pub fn register(registry: &mut Registry) {
-    registry.add_contact(
+    registry.add(
         "nscd",
         "reference NSCD solver: worklist Gauss–Seidel on impulses, Coulomb friction",
-        build,
+        Factory::Contact(build),
     );
 }

@@ -10,7 +10,7 @@ mod solver;
 mod walls;
 
 use sablier_framework::config::plugin_params;
-use sablier_framework::registry::ContactSetup;
+use sablier_framework::registry::{ContactSetup, Factory};
 use sablier_framework::{ContactSolver, InputError, Registry};
 
 pub use params::{RapierParams, RapierSettings};
@@ -25,9 +25,9 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
 }
 
 pub fn register(registry: &mut Registry) {
-    registry.add_contact(
+    registry.add(
         "rapier",
         "baseline: rapier2d-f64 soft contacts with substeps, exact friction per material pair",
-        build,
+        Factory::Contact(build),
     );
 }

@@ -7,26 +7,27 @@ pub mod inclined_plane;
 pub mod scene;
 
 use sablier_framework::Registry;
+use sablier_framework::registry::Factory;
 
 pub fn register(registry: &mut Registry) {
-    registry.add_scenario(
+    registry.add(
         "inclined-plane",
         "one grain on an inclined plane (seed Table 1)",
-        inclined_plane::build,
+        Factory::Scenario(inclined_plane::build),
     );
-    registry.add_scenario(
+    registry.add(
         "drum",
         "rotating drum: fill, polydisperse radii, Fr; regime observables",
-        drum::build,
+        Factory::Scenario(drum::build),
     );
-    registry.add_scenario(
+    registry.add(
         "cloud",
         "a cloud of grains released in a fluid (MigFlow's 2d_drop_mono); fall, width, tail",
-        cloud::build,
+        Factory::Scenario(cloud::build),
     );
-    registry.add_scenario(
+    registry.add(
         "scene",
         "walls and grains from the case file only",
-        scene::build,
+        Factory::Scenario(scene::build),
     );
 }
