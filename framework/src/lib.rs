@@ -23,7 +23,7 @@ pub type Vec2 = nalgebra::Vector2<f64>;
 pub use error::{InputError, RunError};
 pub use plugin::{
     ContactProblem, ContactReport, ContactSolver, DragError, DragInput, DragLaw, FluidCoupling,
-    FluidFrame, FluidSolver, NodalField, Observation, Scenario, SceneBuilder,
+    FluidFrame, FluidSolver, FluidTimes, NodalField, Observation, Scenario, SceneBuilder,
 };
 pub use registry::Registry;
 pub use setup::{Simulation, WallSpec, build};

@@ -92,6 +92,32 @@ pub struct FluidFrame<'a> {
     pub fields: Vec<NodalField>,
 }
 
+/// Where a fluid solver's wall time went over a run (s), with the counts that explain
+/// it: `summary.json`'s `stage_time.fluid_parts`, never `series.csv` (whose bits are
+/// deterministic). Each part is exclusive of the others.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct FluidTimes {
+    /// The grains cut onto the mesh: pieces, porosity, their shape functions.
+    pub projection: f64,
+    /// Drag inputs, the drag law, the grains' element terms and forces.
+    pub drag: f64,
+    /// The Newton system's assembly.
+    pub assembly: f64,
+    /// Numeric LU factorisations.
+    pub factorisation: f64,
+    /// Triangular solves and the Krylov iterations around them.
+    pub solve: f64,
+    /// A new mesh around the grains: meshing, transfer, projection onto continuity and
+    /// the new solver (its symbolic LU included, also given alone in `symbolic`).
+    pub remesh: f64,
+    /// Symbolic LU analyses (part of `remesh` after the first).
+    pub symbolic: f64,
+    pub newton_iterations: u64,
+    pub krylov_iterations: u64,
+    pub factorisations: u64,
+    pub remeshes: u64,
+}
+
 pub trait FluidSolver: Send {
     /// Advances the fluid one implicit step of `dt` with the grains of `state` at the
     /// start of the step, and writes `coupling.force`.
@@ -115,6 +141,11 @@ pub trait FluidSolver: Send {
     }
 
     fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
+
+    /// Where the solver's time went so far (zero if it keeps no timers).
+    fn times(&self) -> FluidTimes {
+        FluidTimes::default()
+    }
 
     /// The mesh and fields for a `fluid.pvd` frame; `None` writes no fluid frames.
     fn frame(&self) -> Option<FluidFrame<'_>> {

@@ -4,7 +4,7 @@
 
 use std::time::Instant;
 
-use crate::plugin::{ContactProblem, ContactReport, FluidCoupling};
+use crate::plugin::{ContactProblem, ContactReport, FluidCoupling, FluidTimes};
 use crate::setup::Simulation;
 use crate::state::State;
 use crate::{RunError, Vec2};
@@ -18,6 +18,8 @@ pub struct StageTimes {
     pub contact: f64,
     pub integrate: f64,
     pub output: f64,
+    /// The fluid's own split of `fluid` (its solver's timers).
+    pub fluid_parts: FluidTimes,
 }
 
 /// Buffers reused by every step.
@@ -128,7 +130,11 @@ pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, remaining: f64) -> Res
         false => remaining,
         true => {
             if ws.fluid.left <= 0.0 {
-                advance_fluid(sim, ws, remaining)?;
+                let advanced = advance_fluid(sim, ws, remaining);
+                if let Some(fluid) = &sim.fluid {
+                    ws.times.fluid_parts = fluid.times();
+                }
+                advanced?;
                 ws.times.fluid += lap(&mut clock);
             }
             if ws.fluid.ends_at_output {

@@ -3,8 +3,8 @@
 use sablier_framework::config::plugin_params;
 use sablier_framework::registry::FluidSetup;
 use sablier_framework::{
-    FluidCoupling, FluidFrame, FluidSolver, InputError, NodalField, Observation, RunError, State,
-    Vec2,
+    FluidCoupling, FluidFrame, FluidSolver, FluidTimes, InputError, NodalField, Observation,
+    RunError, State, Vec2,
 };
 
 use crate::assembly::Fields;
@@ -17,8 +17,10 @@ use crate::observe::{Probe, observable_names, observe};
 use crate::params::{FemParams, PorositySpec};
 use crate::projection::ProjectionMode;
 use crate::projection::locate::TriangleGrid;
-use crate::{FemSolver, FluidConstants, NewtonSettings};
+use crate::{FemSolver, FluidConstants, NewtonSettings, StepReport};
 use sablier_mesh::spec::{MeshSpec, spec_from_table};
+
+use std::time::Instant;
 
 const SECTION: &str = "fluid";
 
@@ -34,6 +36,8 @@ pub struct FemFluid {
     follower: Option<MeshFollower>,
     /// Fluid steps taken.
     steps: u64,
+    /// The solver's timers over the run; projection and drag come from `grains`.
+    times: FluidTimes,
 }
 
 pub fn build(setup: FluidSetup<'_>) -> Result<Box<dyn FluidSolver>, InputError> {
@@ -240,6 +244,7 @@ impl FemFluid {
                 )
             })
             .collect::<Result<_, _>>()?;
+        let symbolic = solver.symbolic_time;
         Ok(FemFluid {
             solver,
             probes,
@@ -247,8 +252,23 @@ impl FemFluid {
             grains: None,
             follower: None,
             steps: 0,
+            times: FluidTimes {
+                symbolic,
+                ..FluidTimes::default()
+            },
         })
     }
+}
+
+/// Adds the last Newton solve's timers and counts to `t` (a failed one's too: its time
+/// was spent).
+fn add_step_times(r: &StepReport, t: &mut FluidTimes) {
+    t.assembly += r.assembly_time;
+    t.factorisation += r.factorisation_time;
+    t.solve += r.solve_time;
+    t.newton_iterations += r.iterations as u64;
+    t.krylov_iterations += r.krylov_iterations as u64;
+    t.factorisations += r.factorisations as u64;
 }
 
 fn linear_settings(params: &FemParams) -> Result<LinearSettings, InputError> {
@@ -330,7 +350,9 @@ impl FluidSolver for FemFluid {
         coupling: &mut FluidCoupling,
     ) -> Result<(), RunError> {
         let Some(grains) = self.grains.as_mut() else {
-            return self.solver.step(dt).map(|_| ());
+            let report = self.solver.step(dt);
+            add_step_times(&self.solver.last, &mut self.times);
+            return report.map(|_| ());
         };
         let fields = &mut self.solver.fields;
         let step = StepGrains {
@@ -342,20 +364,39 @@ impl FluidSolver for FemFluid {
         };
         match &self.follower {
             Some(follower) if self.steps.is_multiple_of(follower.spec.every as u64) => {
+                let (clock, before) = (Instant::now(), grains.times);
                 follower.remesh(&mut self.solver, grains, &step)?;
                 self.probes = relocate(&self.solver, &self.probe_points)?;
+                let inside =
+                    grains.times.projection + grains.times.drag - (before.projection + before.drag);
+                self.times.remesh += clock.elapsed().as_secs_f64() - inside;
+                self.times.symbolic += self.solver.symbolic_time;
+                self.times.remeshes += 1;
             }
             _ => grains.prepare(&step, &fields.velocity, &mut fields.porosity)?,
         }
-        self.solver.step_with(dt, Some(&grains.elements))?;
+        let stepped = self.solver.step_with(dt, Some(&grains.elements));
+        add_step_times(&self.solver.last, &mut self.times);
+        stepped?;
         self.steps += 1;
+        let clock = Instant::now();
         let fields = &self.solver.fields;
         grains.forces(&fields.velocity, &fields.pressure, dt, &mut coupling.force);
+        grains.times.drag += clock.elapsed().as_secs_f64();
         Ok(())
     }
 
     fn save(&mut self) {
         self.solver.save();
+    }
+
+    fn times(&self) -> FluidTimes {
+        let grains = self.grains.as_ref().map(|g| g.times).unwrap_or_default();
+        FluidTimes {
+            projection: grains.projection,
+            drag: grains.drag,
+            ..self.times
+        }
     }
 
     fn restore(&mut self) {

@@ -114,6 +114,8 @@ pub struct FemSolver {
     last_dt: f64,
     /// The fields and porosity of the last `save`.
     saved: Option<(Fields, Vec<f64>)>,
+    /// Wall time of this solver's symbolic LU analysis (s).
+    pub symbolic_time: f64,
 }
 
 impl FemSolver {
@@ -132,11 +134,13 @@ impl FemSolver {
             .collect();
         let pattern = Pattern::new(mesh.nodes().len(), mesh.triangles());
         let coordinates = node_coordinates(&mesh);
+        let clock = Instant::now();
         let lu = SparseLu::new(
             pattern.symbolic.as_ref(),
             ColumnOrdering::default(),
             &coordinates,
         )?;
+        let symbolic_time = clock.elapsed().as_secs_f64();
         let linear = LinearSolver::new(lu, 3 * mesh.nodes().len());
         let matrix = SparseColMat::new(
             pattern.symbolic.clone(),
@@ -161,6 +165,7 @@ impl FemSolver {
             last: StepReport::default(),
             last_dt: 0.0,
             saved: None,
+            symbolic_time,
         })
     }
 
@@ -205,10 +210,26 @@ impl FemSolver {
         let constants = self.step_constants(dt);
         self.last_dt = dt;
         let mut report = StepReport::default();
+        let converged = self.newton(&constants, grains, &mut report);
+        // A failed step's report too: its time was spent (`FemFluid`'s timers).
+        self.last = report;
+        converged?;
+        self.previous_porosity.clone_from(&self.fields.porosity);
+        Ok(report)
+    }
+
+    /// Newton iterations from the current fields until the correction is below the
+    /// tolerance; fills `report`.
+    fn newton(
+        &mut self,
+        constants: &StepConstants,
+        grains: Option<&[ElementCoupling]>,
+        report: &mut StepReport,
+    ) -> Result<(), RunError> {
         for iteration in 1..=self.newton.max_iterations {
             let clock = Instant::now();
             let refresh = iteration == 1 || report.correction > STABILISATION_HELD_BELOW;
-            self.assemble_at(&constants, refresh, grains);
+            self.assemble_at(constants, refresh, grains);
             report.assembly_time += clock.elapsed().as_secs_f64();
             let linear = self
                 .linear
@@ -236,9 +257,7 @@ impl FemSolver {
                 )));
             }
         }
-        self.previous_porosity.clone_from(&self.fields.porosity);
-        self.last = report;
-        Ok(report)
+        Ok(())
     }
 
     /// Adds the Newton correction; returns its size relative to the fields.

@@ -15,6 +15,7 @@
 pub mod element;
 
 use std::f64::consts::PI;
+use std::time::Instant;
 
 use sablier_framework::{DragInput, DragLaw, RunError, State, Vec2};
 
@@ -70,6 +71,17 @@ pub struct GrainCoupling {
     warned: bool,
     /// Grains whose centre lies outside the mesh, at the last step.
     pub dry_grains: usize,
+    /// Wall time of `prepare` so far (s), for `FluidSolver::times`.
+    pub times: CouplingTimes,
+}
+
+/// Seconds spent preparing the grains' terms over a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct CouplingTimes {
+    /// Pieces, porosity and the pieces' shape functions.
+    pub projection: f64,
+    /// Drag inputs, the law and the element terms.
+    pub drag: f64,
 }
 
 /// What one fluid step's coupling is prepared from.
@@ -104,6 +116,7 @@ impl GrainCoupling {
             means: GrainMeans::default(),
             warned: false,
             dry_grains: 0,
+            times: CouplingTimes::default(),
         }
     }
 
@@ -156,9 +169,12 @@ impl GrainCoupling {
         velocity: &[Vec2],
         porosity: &mut [f64],
     ) -> Result<(), RunError> {
+        let clock = Instant::now();
         self.porosity(step.state, porosity);
         self.check_outside(step.state)?;
         self.locate_pieces(porosity);
+        let located = Instant::now();
+        self.times.projection += (located - clock).as_secs_f64();
         self.drag_inputs(step, velocity);
         self.beta.resize(self.inputs.len(), 0.0);
         self.drag
@@ -166,6 +182,7 @@ impl GrainCoupling {
             .map_err(|e| stage(format!("the drag law failed: {e}")))?;
         self.check_drag()?;
         self.element_terms(step);
+        self.times.drag += located.elapsed().as_secs_f64();
         Ok(())
     }
 
