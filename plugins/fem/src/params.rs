@@ -24,6 +24,10 @@ pub struct FemParams {
     /// largest velocity (or of 1 m/s when the fluid is at rest). Default 1e-8.
     #[serde(default = "default_newton_tolerance")]
     pub newton_tolerance: f64,
+    /// Newton also stops once the error its last two corrections leave, θ / (1 − θ)
+    /// times the last (θ their ratio), is below `newton_tolerance`. Default true.
+    #[serde(default = "yes")]
+    pub newton_error_estimate: bool,
     /// Solve each Newton correction by GMRES preconditioned with the LU of an earlier
     /// Jacobian, refactorising only when GMRES does not converge; false: a new LU per
     /// Newton iteration and a direct solve. Default true.

@@ -229,6 +229,7 @@ impl FemFluid {
         let newton = NewtonSettings {
             max_iterations: params.newton_iterations,
             tolerance: newton_tolerance,
+            error_estimate: params.newton_error_estimate,
         };
         let linear = linear_settings(params)?;
         let mut solver = FemSolver::new(mesh, conditions, constants, newton, fields)

@@ -42,6 +42,11 @@ pub struct NewtonSettings {
     /// Largest velocity (pressure) correction relative to the largest velocity
     /// (pressure). Default 1e-8.
     pub tolerance: f64,
+    /// Also stop once the error left in the iterate, estimated from the last two
+    /// corrections (`contraction_error`), is below `tolerance`: one iteration less than
+    /// waiting for a correction that small, the answer the same to about tolerance²
+    /// when convergence is quadratic. Default true.
+    pub error_estimate: bool,
 }
 
 impl Default for NewtonSettings {
@@ -49,6 +54,7 @@ impl Default for NewtonSettings {
         NewtonSettings {
             max_iterations: 10,
             tolerance: 1e-8,
+            error_estimate: true,
         }
     }
 }
@@ -246,8 +252,17 @@ impl FemSolver {
             report.factorisation_time += linear.factorisation_time;
             report.solve_time += linear.solve_time;
             report.iterations = iteration;
+            let last = report.correction;
             report.correction = self.apply_correction()?;
             if report.correction <= self.newton.tolerance {
+                break;
+            }
+            // With τ held since the last iteration both corrections belong to one map.
+            if self.newton.error_estimate
+                && iteration > 1
+                && !refresh
+                && contraction_error(last, report.correction) <= self.newton.tolerance
+            {
                 break;
             }
             if iteration == self.newton.max_iterations && self.newton.max_iterations > 1 {
@@ -388,6 +403,20 @@ impl FemSolver {
             }
         }
         force
+    }
+}
+
+/// The error left after a correction of relative size `current` that followed one of
+/// size `last`: with the contraction rate θ = current / last, ‖u* − u_k‖ ≤ θ / (1 − θ)
+/// ‖u_k − u_{k−1}‖ (the a posteriori bound of a contraction; Deuflhard, Newton Methods
+/// for Nonlinear Problems, 2004, §2.1). For quadratic convergence θ itself shrinks, so
+/// this overestimates. Infinite unless the corrections contract.
+fn contraction_error(last: f64, current: f64) -> f64 {
+    let theta = current / last;
+    if theta < 1.0 {
+        theta / (1.0 - theta) * current
+    } else {
+        f64::INFINITY
     }
 }
 
