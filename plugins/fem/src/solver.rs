@@ -42,6 +42,11 @@ pub struct NewtonSettings {
     /// Largest velocity (pressure) correction relative to the largest velocity
     /// (pressure). Default 1e-8.
     pub tolerance: f64,
+    /// Also stop once the error left in the iterate, estimated from the last two
+    /// corrections (`contraction_error`), is below `tolerance`: one iteration less than
+    /// waiting for a correction that small, the answer the same to about tolerance²
+    /// when convergence is quadratic. Default true.
+    pub error_estimate: bool,
 }
 
 impl Default for NewtonSettings {
@@ -49,6 +54,7 @@ impl Default for NewtonSettings {
         NewtonSettings {
             max_iterations: 10,
             tolerance: 1e-8,
+            error_estimate: true,
         }
     }
 }
@@ -114,6 +120,8 @@ pub struct FemSolver {
     last_dt: f64,
     /// The fields and porosity of the last `save`.
     saved: Option<(Fields, Vec<f64>)>,
+    /// Wall time of this solver's symbolic LU analysis (s).
+    pub symbolic_time: f64,
 }
 
 impl FemSolver {
@@ -132,11 +140,13 @@ impl FemSolver {
             .collect();
         let pattern = Pattern::new(mesh.nodes().len(), mesh.triangles());
         let coordinates = node_coordinates(&mesh);
+        let clock = Instant::now();
         let lu = SparseLu::new(
             pattern.symbolic.as_ref(),
             ColumnOrdering::default(),
             &coordinates,
         )?;
+        let symbolic_time = clock.elapsed().as_secs_f64();
         let linear = LinearSolver::new(lu, 3 * mesh.nodes().len());
         let matrix = SparseColMat::new(
             pattern.symbolic.clone(),
@@ -161,6 +171,7 @@ impl FemSolver {
             last: StepReport::default(),
             last_dt: 0.0,
             saved: None,
+            symbolic_time,
         })
     }
 
@@ -205,10 +216,26 @@ impl FemSolver {
         let constants = self.step_constants(dt);
         self.last_dt = dt;
         let mut report = StepReport::default();
+        let converged = self.newton(&constants, grains, &mut report);
+        // A failed step's report too: its time was spent (`FemFluid`'s timers).
+        self.last = report;
+        converged?;
+        self.previous_porosity.clone_from(&self.fields.porosity);
+        Ok(report)
+    }
+
+    /// Newton iterations from the current fields until the correction is below the
+    /// tolerance; fills `report`.
+    fn newton(
+        &mut self,
+        constants: &StepConstants,
+        grains: Option<&[ElementCoupling]>,
+        report: &mut StepReport,
+    ) -> Result<(), RunError> {
         for iteration in 1..=self.newton.max_iterations {
             let clock = Instant::now();
             let refresh = iteration == 1 || report.correction > STABILISATION_HELD_BELOW;
-            self.assemble_at(&constants, refresh, grains);
+            self.assemble_at(constants, refresh, grains);
             report.assembly_time += clock.elapsed().as_secs_f64();
             let linear = self
                 .linear
@@ -225,8 +252,17 @@ impl FemSolver {
             report.factorisation_time += linear.factorisation_time;
             report.solve_time += linear.solve_time;
             report.iterations = iteration;
+            let last = report.correction;
             report.correction = self.apply_correction()?;
             if report.correction <= self.newton.tolerance {
+                break;
+            }
+            // With τ held since the last iteration both corrections belong to one map.
+            if self.newton.error_estimate
+                && iteration > 1
+                && !refresh
+                && contraction_error(last, report.correction) <= self.newton.tolerance
+            {
                 break;
             }
             if iteration == self.newton.max_iterations && self.newton.max_iterations > 1 {
@@ -236,9 +272,7 @@ impl FemSolver {
                 )));
             }
         }
-        self.previous_porosity.clone_from(&self.fields.porosity);
-        self.last = report;
-        Ok(report)
+        Ok(())
     }
 
     /// Adds the Newton correction; returns its size relative to the fields.
@@ -369,6 +403,20 @@ impl FemSolver {
             }
         }
         force
+    }
+}
+
+/// The error left after a correction of relative size `current` that followed one of
+/// size `last`: with the contraction rate θ = current / last, ‖u* − u_k‖ ≤ θ / (1 − θ)
+/// ‖u_k − u_{k−1}‖ (the a posteriori bound of a contraction; Deuflhard, Newton Methods
+/// for Nonlinear Problems, 2004, §2.1). For quadratic convergence θ itself shrinks, so
+/// this overestimates. Infinite unless the corrections contract.
+fn contraction_error(last: f64, current: f64) -> f64 {
+    let theta = current / last;
+    if theta < 1.0 {
+        theta / (1.0 - theta) * current
+    } else {
+        f64::INFINITY
     }
 }
 
