@@ -1,10 +1,12 @@
 //! The reference NSCD contact solver: rigid, perfectly inelastic, Coulomb-frictional
 //! contacts solved by worklist Gauss–Seidel on the impulses (seed, Algorithm 1).
 
+mod block;
 mod contacts;
 mod grouping;
 mod params;
 mod polish;
+mod progress;
 mod solver;
 mod warm;
 mod worklist;

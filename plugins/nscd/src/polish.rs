@@ -84,6 +84,19 @@ impl ActiveSetSolve {
         tolerance: f64,
         frictionless: bool,
     ) -> bool {
+        self.solve_switching(contacts, bodies, free, tolerance, frictionless, MAX_SOLVES)
+    }
+
+    /// `solve`, with up to `max_solves` state switches.
+    pub fn solve_switching(
+        &mut self,
+        contacts: &mut [Contact],
+        bodies: &mut [SolverBody],
+        free: &[SolverBody],
+        tolerance: f64,
+        frictionless: bool,
+        max_solves: usize,
+    ) -> bool {
         self.saved.clear();
         self.saved.extend(
             contacts
@@ -92,7 +105,7 @@ impl ActiveSetSolve {
         );
         self.guess_states(contacts, bodies, tolerance, frictionless);
         self.list_sides(contacts, bodies.len() - 1);
-        for _ in 0..MAX_SOLVES {
+        for _ in 0..max_solves {
             if !self.solve_guess(contacts, bodies, free) {
                 self.restore(contacts, bodies, free);
                 return false;

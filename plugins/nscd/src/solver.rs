@@ -21,11 +21,13 @@
 use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
+use crate::block::BlockSolve;
 use crate::contacts::{
     Contact, ContactSet, Scene, SolverBody, WALL_FLAG, load_bodies, store_bodies,
 };
 use crate::params::{Convergence, NscdSettings, Polish, QUIET_DISPLACEMENT, Sweeps};
 use crate::polish::ActiveSetSolve;
+use crate::progress::Progress;
 use crate::warm::WarmStart;
 use crate::worklist::{WORD, Worklist};
 
@@ -64,6 +66,7 @@ pub struct Nscd {
     /// two others keeps the residual that verification found.
     moved: Vec<bool>,
     warm: WarmStart,
+    block: BlockSolve,
 }
 
 /// Applies the impulse change (Δp_n, Δp_t) of `c` to its two bodies. The normal part is
@@ -171,6 +174,7 @@ impl Nscd {
             last_correction: Vec::new(),
             moved: Vec::new(),
             warm: WarmStart::default(),
+            block: BlockSolve::default(),
         }
     }
 
@@ -205,6 +209,7 @@ impl Nscd {
         self.steps_to_polish = self.steps_to_polish.saturating_sub(1);
         let mut sweep = 0u32;
         let sweep_cap = self.settings.max_iterations.saturating_mul(SWEEPS_PER_CAP);
+        let mut progress = Progress::new();
         while updates < budget && sweep < sweep_cap {
             let backward = self.settings.sweeps == Sweeps::Symmetric && sweep % 2 == 1;
             let (largest, swept) = if backward {
@@ -215,6 +220,13 @@ impl Nscd {
             updates += swept;
             sweep += 1;
             let any = largest > self.settings.tolerance;
+            if progress.stalled(largest) && any {
+                let tolerance = self.settings.tolerance;
+                let (contacts, bodies) = (&mut self.set.contacts, &mut self.bodies);
+                let (worklist, moved) = (&mut self.worklist, &mut self.moved);
+                self.block
+                    .solve_wedged(worklist, contacts, bodies, moved, tolerance, frictionless);
+            }
             let due = sweep == next_polish;
             let polish = match self.settings.polish {
                 Polish::Off => false,

@@ -211,6 +211,25 @@ impl Worklist {
         self.listed.resize(self.near.len() + SPAN, 0);
     }
 
+    /// The listed contacts, in increasing order.
+    pub fn listed_contacts(&self) -> impl Iterator<Item = usize> + '_ {
+        self.listed.iter().enumerate().flat_map(|(w, &word)| {
+            let mut bits = word;
+            std::iter::from_fn(move || {
+                (bits != 0).then(|| {
+                    let bit = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    w * WORD + bit
+                })
+            })
+        })
+    }
+
+    /// How many contacts are listed.
+    pub fn listed_count(&self) -> usize {
+        self.listed.iter().map(|w| w.count_ones() as usize).sum()
+    }
+
     /// The number of words that hold contacts.
     pub fn words(&self) -> usize {
         self.near.len()
@@ -250,6 +269,11 @@ impl Worklist {
     #[inline(always)]
     pub fn unlist(&mut self, k: usize) {
         self.listed[k / WORD] &= !(1 << (k % WORD));
+    }
+
+    /// The near contacts of grain `body`.
+    pub fn contacts_of(&self, body: usize) -> &[u32] {
+        &self.adjacent[self.first[body] as usize..self.first[body + 1] as usize]
     }
 
     /// Lists every contact of grain `body`.
