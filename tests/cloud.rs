@@ -1,8 +1,8 @@
 //! MigFlow's falling cloud (`cases/cloud.toml`) against MigFlow 1.4's own run of the same
-//! case (`docs/data/migflow_cloud.csv`): over the first two seconds, its fall distance
-//! and its width (2σ_x) stay within 10 % of MigFlow's. The issue asks for the fall
-//! within 10 % at 2, 4, 6, 8 and 10 s; docs/validation.md gives the whole run, which
-//! drifts to −10.4 % at 10 s. Two simulated seconds keep this test to about a minute.
+//! case (`docs/data/migflow_cloud.csv`): its fall distance stays within 10 % of MigFlow's
+//! at 2, 4, 6, 8 and 10 s, and its width (2σ_x) within 10 % over the first 6 s
+//! (docs/validation.md gives the whole run: the fall drifts to −9.2 % at 10 s, the width
+//! to −9.4 %). The whole 10 s is the longest test of the suite, about two minutes.
 
 mod common;
 
@@ -23,12 +23,12 @@ fn migflow() -> Vec<(f64, f64, f64)> {
 }
 
 #[test]
-fn the_cloud_falls_and_widens_as_migflows_over_two_seconds() {
-    let sets = ["case.end_time=2", "case.output_every=1", "case.vtk=false"];
+fn the_cloud_falls_and_widens_as_migflows() {
+    let sets = ["case.output_every=1", "case.vtk=false"];
     let (summary, series, _) = common::run(&common::case("cloud.toml"), &sets, "cloud");
     assert_eq!(summary.grains_lost, 0);
     let reference = migflow();
-    for time in [1.0, 2.0] {
+    for time in [2.0, 4.0, 6.0, 8.0, 10.0] {
         let (_, fall, width) = *reference
             .iter()
             .find(|r| (r.0 - time).abs() < 1e-9)
@@ -42,7 +42,7 @@ fn the_cloud_falls_and_widens_as_migflows_over_two_seconds() {
             "fall at {time} s: {ours_fall:.4} m against MigFlow's {fall:.4} m"
         );
         assert!(
-            (ours_width / width - 1.0).abs() < 0.1,
+            time > 6.0 || (ours_width / width - 1.0).abs() < 0.1,
             "width at {time} s: {ours_width:.5} m against MigFlow's {width:.5} m"
         );
     }
