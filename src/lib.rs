@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+pub mod plot;
+
 pub use sablier_framework as framework;
 use sablier_framework::config::{CaseSource, Override};
 use sablier_framework::{InputError, Registry, Simulation};

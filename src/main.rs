@@ -3,6 +3,8 @@
 mod compare;
 mod progress;
 mod signals;
+mod stats;
+mod sweep;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -70,6 +72,17 @@ enum Command {
         /// Override a case value for every model (repeatable).
         #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
         overrides: Vec<String>,
+    },
+    /// Run a case over the grid of every combination of --param lists and tabulate the
+    /// steady-state means of --observe columns (DIR/sweep.csv and PNG plots).
+    Sweep(sweep::Args),
+    /// Steady-state mean, standard error and autocorrelation time of series.csv columns
+    /// (printed and written as OUT_DIR/stats.csv).
+    Stats {
+        out_dir: PathBuf,
+        /// A column of series.csv (repeatable).
+        #[arg(long = "column", value_name = "NAME", required = true)]
+        columns: Vec<String>,
     },
     /// List the registered plugins.
     Plugins,
@@ -202,6 +215,8 @@ fn main() -> ExitCode {
                 false => ExitCode::from(EXIT_RUN),
             }
         }
+        Command::Sweep(args) => sweep::command(args),
+        Command::Stats { out_dir, columns } => stats::command(&out_dir, &columns),
         Command::Plugins => {
             let registry = builtin_registry();
             let families: [(&str, Vec<(&str, &str)>); 4] = [

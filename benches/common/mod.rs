@@ -6,10 +6,8 @@
 
 use std::fmt::Display;
 use std::path::{Path, PathBuf};
-use std::sync::Once;
 use std::time::Instant;
 
-use plotters::style::FontStyle;
 use sablier::framework::output::Summary;
 
 /// A case file of `cases/` by name.
@@ -232,44 +230,5 @@ pub fn text(value: impl Display) -> String {
     value.to_string()
 }
 
-/// Registers DejaVu Sans (embedded by the `dejavu` crate) as plotters' sans-serif font,
-/// so PNG text depends on no system font.
-pub fn register_font() {
-    static ONCE: Once = Once::new();
-    ONCE.call_once(|| {
-        let fonts = [
-            (FontStyle::Normal, dejavu::sans::regular()),
-            (FontStyle::Bold, dejavu::sans::bold()),
-            (FontStyle::Italic, dejavu::sans::oblique()),
-            (FontStyle::Oblique, dejavu::sans::oblique()),
-        ];
-        for (style, bytes) in fonts {
-            plotters::style::register_font("sans-serif", style, bytes)
-                .unwrap_or_else(|_| panic!("DejaVu Sans loads"));
-        }
-    });
-}
-
-/// Result of a plotting call, with plotters' error boxed.
-pub type PlotResult = Result<(), Box<dyn std::error::Error>>;
-
-/// Draws the series labels of `chart` in a framed box at `position`.
-pub fn draw_legend<'a, DB, CT>(
-    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
-    position: plotters::chart::SeriesLabelPosition,
-) -> PlotResult
-where
-    DB: plotters::prelude::DrawingBackend + 'a,
-    DB::ErrorType: 'static,
-    CT: plotters::coord::CoordTranslate,
-{
-    use plotters::style::Color;
-    chart
-        .configure_series_labels()
-        .position(position)
-        .label_font(("sans-serif", 16))
-        .background_style(plotters::style::WHITE.mix(0.9))
-        .border_style(plotters::style::BLACK)
-        .draw()?;
-    Ok(())
-}
+#[allow(unused_imports)]
+pub use sablier::plot::{PlotResult, draw_legend, register_font};

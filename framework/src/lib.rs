@@ -16,6 +16,7 @@ pub mod rng;
 pub mod run;
 pub mod setup;
 pub mod state;
+pub mod statistics;
 pub mod step;
 mod validate;
 

@@ -210,6 +210,7 @@ pub fn run_in(
         grains_lost: sim.state.grains.lost_count(),
         solver: stats,
         state_hash: format!("{:016x}", state_hash(sim, &ws)),
+        case_hash: format!("{:016x}", sim.settings.text_hash),
         final_observables: outputs
             .last_row
             .iter()

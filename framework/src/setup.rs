@@ -59,6 +59,8 @@ pub struct RunSettings {
     /// The case's hash after `--set`, less its end time and output settings
     /// (`crate::checkpoint::case_hash`): a checkpoint of another case is refused.
     pub case_hash: u64,
+    /// The whole case's hash after `--set` (`crate::checkpoint::text_hash`).
+    pub text_hash: u64,
 }
 
 /// Names of the chosen plugins, for the summary.
@@ -125,6 +127,7 @@ pub fn build(source: &CaseSource, registry: &Registry) -> Result<Simulation, Inp
     let case_dir = source.path.parent().unwrap_or(std::path::Path::new("."));
     let mut sim = assemble(case, registry, case_dir).map_err(|e| source.locate_error(e))?;
     sim.settings.case_hash = crate::checkpoint::case_hash(&source.text);
+    sim.settings.text_hash = crate::checkpoint::text_hash(&source.text);
     Ok(sim)
 }
 
@@ -168,6 +171,7 @@ fn assemble(
             .map(|every| positive(every, "case.checkpoint_every"))
             .transpose()?,
         case_hash: 0,
+        text_hash: 0,
     };
     let mut scenario_table = case.scenario.clone().unwrap_or_default();
     let scenario_name = plugin_name(&mut scenario_table, "scenario", "kind", Some("scene"))?;

@@ -39,6 +39,15 @@ pub struct OutputMarks {
     pub checkpoint_time: f64,
 }
 
+/// The hash of the whole case after `--set` (every key, comments and layout aside):
+/// `summary.json`'s `case_hash`, by which a sweep knows a point finished as it is now.
+pub fn text_hash(text: &str) -> u64 {
+    let table: toml::Table = text.parse().unwrap_or_default();
+    let mut hash = Fingerprint::default();
+    hash.bytes(toml::to_string(&table).unwrap_or_default().as_bytes());
+    hash.finish()
+}
+
 /// The hash of a case after `--set`, leaving out what a resumed run may change: its end
 /// time and its output settings (frames, step log, checkpoint interval).
 pub fn case_hash(text: &str) -> u64 {

@@ -47,6 +47,9 @@ pub struct Summary {
     /// FNV-1a hash of the final state's bits (`crate::fingerprint`), 16 hex digits: two
     /// runs with the same hash ended in the same state.
     pub state_hash: String,
+    /// FNV-1a hash of the whole case after `--set` (`crate::checkpoint::text_hash`), 16
+    /// hex digits: a sweep takes a completed point with this hash as done.
+    pub case_hash: String,
     /// The last row of `series.csv` (numbers only).
     pub final_observables: BTreeMap<String, f64>,
 }

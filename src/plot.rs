@@ -1,0 +1,130 @@
+//! PNG plots shared by the binary (`sablier sweep`) and the benchmarks: the embedded
+//! font, the legend box, and a plot of means with error bars against one parameter.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+/// Result of a plotting call, with plotters' error boxed.
+pub type PlotResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Registers DejaVu Sans (embedded by the `dejavu` crate) as plotters' sans-serif font,
+/// so PNG text depends on no system font.
+pub fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        let fonts = [
+            (FontStyle::Normal, dejavu::sans::regular()),
+            (FontStyle::Bold, dejavu::sans::bold()),
+            (FontStyle::Italic, dejavu::sans::oblique()),
+            (FontStyle::Oblique, dejavu::sans::oblique()),
+        ];
+        for (style, bytes) in fonts {
+            plotters::style::register_font("sans-serif", style, bytes)
+                .unwrap_or_else(|_| panic!("DejaVu Sans loads"));
+        }
+    });
+}
+
+/// Draws the series labels of `chart` in a framed box at `position`.
+pub fn draw_legend<'a, DB, CT>(
+    chart: &mut plotters::chart::ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> PlotResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .label_font(("sans-serif", 16))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
+/// One curve of an error-bar plot: its label and its points (x, mean, standard error).
+pub struct ErrorBars {
+    pub label: String,
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// Plots each curve's means against x with ± one standard error as bars, into `path`.
+pub fn error_bar_plot(
+    path: &Path,
+    caption: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[ErrorBars],
+) -> PlotResult {
+    register_font();
+    let all = curves.iter().flat_map(|c| c.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, m, e) in all {
+        (x0, x1) = (x0.min(x), x1.max(x));
+        (y0, y1) = (y0.min(m - e), y1.max(m + e));
+    }
+    if x0 > x1 {
+        return Err("nothing to plot".into());
+    }
+    let pad = |lo: f64, hi: f64| {
+        let d = if hi > lo {
+            0.08 * (hi - lo)
+        } else {
+            0.5 * lo.abs().max(1.0)
+        };
+        lo - d..hi + d
+    };
+    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(pad(x0, x1), pad(y0, y1))?;
+    chart
+        .configure_mesh()
+        .label_style(("sans-serif", 16))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .draw()?;
+    for (k, curve) in curves.iter().enumerate() {
+        let colour = Palette99::pick(k).to_rgba();
+        let line = curve.points.iter().map(|&(x, m, _)| (x, m));
+        chart
+            .draw_series(LineSeries::new(line, colour.stroke_width(2)))?
+            .label(curve.label.clone())
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
+        chart.draw_series(
+            curve
+                .points
+                .iter()
+                .map(|&(x, m, e)| ErrorBar::new_vertical(x, m - e, m, m + e, colour.filled(), 10)),
+        )?;
+    }
+    if curves.len() > 1 || !curves[0].label.is_empty() {
+        draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
+    }
+    root.present()?;
+    Ok(())
+}
+
+/// An axis label: plain for moderate magnitudes, else in scientific notation.
+fn tick(value: f64) -> String {
+    match value.abs() {
+        0.0 => "0".into(),
+        a if (1e-2..1e4).contains(&a) => format!("{value:.3}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .to_owned(),
+        _ => format!("{value:.2e}"),
+    }
+}
