@@ -1,5 +1,7 @@
 //! `sablier stats OUT_DIR --column NAME`: the steady-state statistics of `series.csv`
 //! columns (`sablier_framework::statistics`), printed and written as `OUT_DIR/stats.csv`.
+//! A column too short for them gets its reason instead (exit 0); a missing folder,
+//! series or column, or a column that is not numbers, is bad input (exit 2).
 
 use std::path::Path;
 use std::process::ExitCode;
@@ -7,7 +9,7 @@ use std::process::ExitCode;
 use sablier_framework::output::{FolderMode, OutputFolder};
 use sablier_framework::statistics::{self, Steady, Windows};
 
-use crate::{EXIT_INPUT, EXIT_RUN};
+use crate::EXIT_INPUT;
 
 /// Successive windows compared by the steadiness check.
 const WINDOWS: usize = 4;
@@ -105,7 +107,7 @@ fn csv_row(s: &ColumnStats) -> String {
         .map_or(String::new(), |w| w.max_z.to_string());
     let st = &s.steady;
     format!(
-        "{},{},{},{},{},{},{},{},{},{z},{}",
+        "{},{},{},{},{:e},{:e},{},{},{},{z},{}",
         s.name,
         s.window.0,
         s.window.1,
@@ -122,7 +124,6 @@ fn csv_row(s: &ColumnStats) -> String {
 /// The `stats` subcommand.
 pub fn command(dir: &Path, columns: &[String]) -> ExitCode {
     let mut lines = vec![HEADER.to_owned()];
-    let mut missing = false;
     for name in columns {
         match column_stats(dir, name) {
             Err(e) => {
@@ -132,12 +133,11 @@ pub fn command(dir: &Path, columns: &[String]) -> ExitCode {
             Ok(Err(reason)) => {
                 eprintln!("{name}: no statistics: {reason}");
                 lines.push(format!("{name},,,,,,,,,,{reason}"));
-                missing = true;
             }
             Ok(Ok(s)) => {
                 let st = &s.steady;
                 println!(
-                    "{name}: mean {:.6e} ± {:.2e} (standard error) over t = {} .. {} s ({} values); tau = {:.1} samples, batches of {} x {}{}",
+                    "{name}: mean {:.6e} ± {:.2e} (standard error) over t = {} .. {} s ({} values); tau = {:.1} samples, {} batches of {}{}",
                     st.mean,
                     st.std_error,
                     s.window.0,
@@ -160,10 +160,7 @@ pub fn command(dir: &Path, columns: &[String]) -> ExitCode {
         return ExitCode::from(EXIT_INPUT);
     }
     println!("written to {}", dir.join("stats.csv").display());
-    match missing {
-        true => ExitCode::from(EXIT_RUN),
-        false => ExitCode::SUCCESS,
-    }
+    ExitCode::SUCCESS
 }
 
 /// Writes `stats.csv` into the run's folder, listed in its marker (a rerun removes it).

@@ -9,9 +9,11 @@
 //! - A README command is a line of a fenced code block that starts with `cargo run`
 //!   (the arguments after `--`), `sablier` or `./target/release/sablier`; a line ending
 //!   in `\` continues on the next; ` # ...` ends it. Only plain words and quotes: no
-//!   pipes, redirections or variables. `run` and `compare` are run with their output in a
-//!   temporary folder and with `--set case.end_time=0.1` (0.1 simulated second: the
-//!   command is checked, not the physics); `check` and `plugins` run exactly as shown.
+//!   pipes, redirections or variables. `run`, `compare` and `sweep` are run with their
+//!   output in a temporary folder and with `--set case.end_time=0.1` (0.1 simulated
+//!   second: the command is checked, not the physics); a later command's path under a
+//!   folder they showed (`stats out/x`) is taken in that temporary folder; `check`,
+//!   `plugins` and `stats` otherwise run exactly as shown.
 //! - A BENCHMARKS.md table is preceded by a line `<!-- csv: benches/results/NAME.csv -->`.
 //!   Every number printed in a body cell must equal a number of that CSV to the
 //!   precision it is printed with (`4.54` matches 4.537, `1.2e-3` matches 0.001234);
@@ -209,18 +211,27 @@ fn readme_commands() -> Vec<ShownCommand> {
     commands
 }
 
-/// The arguments a shown command is run with: `run` and `compare` write into `out` and
-/// stop at `SHORT_END_TIME`.
-fn as_run(args: &[String], out: &Path) -> Vec<String> {
+/// The arguments a shown command is run with: `run`, `compare` and `sweep` write into
+/// `out` (the folder they show is remembered in `folders`) and stop at `SHORT_END_TIME`;
+/// a path under a remembered folder (`stats out/x`, `sweep --collect out/x`) is taken
+/// under its scratch folder.
+fn as_run(args: &[String], out: &Path, folders: &mut Vec<(String, PathBuf)>) -> Vec<String> {
     let subcommand = args.first().map(String::as_str);
-    if !matches!(subcommand, Some("run" | "compare")) {
-        return args.to_vec();
+    let writes = matches!(subcommand, Some("run" | "compare" | "sweep"))
+        && !args.iter().any(|a| a == "--collect");
+    if !writes {
+        return args.iter().map(|a| under_scratch(a, folders)).collect();
     }
     let mut kept = Vec::new();
     let mut words = args.iter();
     while let Some(word) = words.next() {
-        if word == "--out" {
-            words.next();
+        if word == "--out" || word == "--plan" {
+            if let Some(shown) = words.next() {
+                folders.push((shown.clone(), out.to_path_buf()));
+            }
+            if word == "--plan" {
+                kept.extend([word.clone(), out.display().to_string()]);
+            }
         } else if word.starts_with("--out=") || word.starts_with("--set=case.end_time=") {
         } else if word == "--set" {
             match words.next() {
@@ -235,13 +246,28 @@ fn as_run(args: &[String], out: &Path) -> Vec<String> {
     kept.extend([
         "--set".to_string(),
         format!("case.end_time={SHORT_END_TIME}"),
-        "--out".to_string(),
-        out.display().to_string(),
     ]);
+    if !kept.iter().any(|w| w == "--plan") {
+        kept.extend(["--out".to_string(), out.display().to_string()]);
+    }
     if subcommand == Some("run") {
         kept.push("--quiet".to_string());
     }
     kept
+}
+
+/// `word` with a remembered folder's prefix replaced by its scratch folder.
+fn under_scratch(word: &str, folders: &[(String, PathBuf)]) -> String {
+    for (shown, scratch) in folders.iter().rev() {
+        let shown = shown.trim_end_matches('/');
+        if word == shown {
+            return scratch.display().to_string();
+        }
+        if let Some(rest) = word.strip_prefix(shown).and_then(|r| r.strip_prefix('/')) {
+            return scratch.join(rest).display().to_string();
+        }
+    }
+    word.to_string()
 }
 
 #[test]
@@ -251,7 +277,7 @@ fn every_sablier_command_of_the_readme_runs() {
         .iter()
         .filter_map(|c| c.args.first().map(String::as_str))
         .collect();
-    for subcommand in ["run", "check", "compare", "plugins"] {
+    for subcommand in ["run", "check", "compare", "plugins", "sweep", "stats"] {
         assert!(
             shown.contains(subcommand),
             "README.md shows no `sablier {subcommand}` command in a code block (found {shown:?})"
@@ -260,8 +286,9 @@ fn every_sablier_command_of_the_readme_runs() {
     let scratch = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("readme-commands");
     let _ = std::fs::remove_dir_all(&scratch);
     let mut failures = Vec::new();
+    let mut folders = Vec::new();
     for (k, command) in commands.iter().enumerate() {
-        let args = as_run(&command.args, &scratch.join(k.to_string()));
+        let args = as_run(&command.args, &scratch.join(k.to_string()), &mut folders);
         let output = Command::new(env!("CARGO_BIN_EXE_sablier"))
             .args(&args)
             .current_dir(root())
@@ -560,8 +587,9 @@ fn the_checks_read_numbers_and_commands_as_intended() {
     let args: Vec<String> = ["run", "c.toml", "--set", "case.end_time=90", "--out", "o"]
         .map(String::from)
         .to_vec();
+    let mut folders = Vec::new();
     assert_eq!(
-        as_run(&args, Path::new("/t")),
+        as_run(&args, Path::new("/t"), &mut folders),
         [
             "run",
             "c.toml",
@@ -571,6 +599,11 @@ fn the_checks_read_numbers_and_commands_as_intended() {
             "/t",
             "--quiet"
         ]
+    );
+    let stats: Vec<String> = ["stats", "o/p", "--column", "x"].map(String::from).to_vec();
+    assert_eq!(
+        as_run(&stats, Path::new("/u"), &mut folders),
+        ["stats", "/t/p", "--column", "x"]
     );
     assert!(hex_words("a 1234abc, deadbeef0 and face-cafe").contains("1234abc"));
 }

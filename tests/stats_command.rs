@@ -1,5 +1,5 @@
 //! `sablier stats OUT_DIR --column NAME`: a steady column gives its statistics (exit 0,
-//! `stats.csv` listed in the folder's marker), a growing one too few for them (exit 1),
+//! `stats.csv` listed in the folder's marker), a growing one the reason it has none (exit 0),
 //! a missing column or folder is bad input (exit 2, naming the file and the column).
 
 mod common;
@@ -53,7 +53,7 @@ fn stats_of_a_run_folder() {
     assert!(marker.lines().any(|l| l == "stats.csv"));
 
     let short = sablier(&["stats", &out, "--column", "v_slope"]);
-    assert_eq!(short.status.code(), Some(1));
+    assert_eq!(short.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&short.stderr).contains("v_slope: no statistics"));
 
     let missing = sablier(&["stats", &out, "--column", "nope"]);

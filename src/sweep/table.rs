@@ -113,7 +113,12 @@ pub fn csv(manifest: &Manifest, rows: &[Row]) -> String {
         cells.extend([row.status.to_owned(), cell(&row.error)]);
         for s in &row.stats {
             match s {
-                Some((m, e, tau, t0)) => cells.extend([m, e, tau, t0].map(|v| v.to_string())),
+                Some((m, e, tau, t0)) => cells.extend([
+                    format!("{m:e}"),
+                    format!("{e:e}"),
+                    tau.to_string(),
+                    t0.to_string(),
+                ]),
                 None => cells.extend(std::iter::repeat_n(String::new(), 4)),
             }
         }
