@@ -16,8 +16,11 @@
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::process::ExitCode;
 
 use sablier::framework::output::Summary;
+
+use crate::{EXIT_INPUT, EXIT_RUN};
 use sablier::framework::{InputError, Simulation, Vec2};
 use sablier::load_case;
 
@@ -259,4 +262,32 @@ pub fn write_csv(rows: &[Row], path: &Path) -> std::io::Result<()> {
 pub fn default_out(case: &Path) -> PathBuf {
     let stem = case.file_stem().unwrap_or_default().to_string_lossy();
     PathBuf::from("out").join(format!("{stem}-compare"))
+}
+
+/// The `compare` subcommand: runs, prints the table and writes `DIR/compare.csv`.
+pub fn command(
+    case: &Path,
+    contact: &[String],
+    out: Option<PathBuf>,
+    overrides: &[String],
+) -> ExitCode {
+    let out = out.unwrap_or_else(|| default_out(case));
+    let rows = match compare(case, contact, overrides, &out) {
+        Ok(rows) => rows,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(EXIT_INPUT);
+        }
+    };
+    print!("{}", table(&rows));
+    let csv = out.join("compare.csv");
+    if let Err(e) = write_csv(&rows, &csv) {
+        eprintln!("error: cannot write {}: {e}", csv.display());
+        return ExitCode::from(EXIT_RUN);
+    }
+    println!("table written to {}", csv.display());
+    match rows.iter().all(|r| r.status == "completed") {
+        true => ExitCode::SUCCESS,
+        false => ExitCode::from(EXIT_RUN),
+    }
 }

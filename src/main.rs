@@ -1,7 +1,9 @@
 //! `sablier`: run, check and list the plugins of immersed granular flow cases.
 
 mod compare;
+mod plugins;
 mod progress;
+mod run_case;
 mod signals;
 mod stats;
 mod sweep;
@@ -10,11 +12,6 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
-
-use sablier::{builtin_registry, load_case};
-use sablier_framework::RunError;
-use sablier_framework::output::{FolderMode, OutputFolder};
-use sablier_framework::run::RunControl;
 
 /// Exit code of bad input: the case cannot run as written.
 const EXIT_INPUT: u8 = 2;
@@ -89,8 +86,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    match cli.command {
+    match Cli::parse().command {
         Command::Run {
             case,
             out,
@@ -98,171 +94,23 @@ fn main() -> ExitCode {
             quiet,
             force,
             resume,
-        } => {
-            let (_, mut sim) = match load_case(&case, &overrides) {
-                Ok(loaded) => loaded,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(EXIT_INPUT);
-                }
-            };
-            let mode = match (&resume, force) {
-                (Some(_), _) => FolderMode::Resume,
-                (None, true) => FolderMode::Force,
-                (None, false) => FolderMode::Fresh,
-            };
-            let out = resume
-                .clone()
-                .or(out)
-                .unwrap_or_else(|| PathBuf::from("out").join(case.file_stem().unwrap_or_default()));
-            let folder = match OutputFolder::prepare(&out, mode) {
-                Ok(folder) => folder,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(EXIT_INPUT);
-                }
-            };
-            let mut display = progress::Display::new(quiet, sim.settings.end_time);
-            signals::install();
-            let control = RunControl {
-                resume: resume.is_some(),
-                interrupt: Some(&signals::INTERRUPT),
-            };
-            let result =
-                sablier_framework::run::run_in(&mut sim, folder, &case, &control, &mut |p| {
-                    display.update(p)
-                });
-            display.finish();
-            match result {
-                Err(RunError::Input(e)) => {
-                    eprintln!("error: {e}");
-                    ExitCode::from(EXIT_INPUT)
-                }
-                Ok(summary) if summary.status == "interrupted" => {
-                    eprintln!(
-                        "interrupted at t = {} s: checkpoint and summary written to {}; continue with --resume {}",
-                        summary.simulated_time,
-                        out.display(),
-                        out.display()
-                    );
-                    ExitCode::from(signals::exit_code())
-                }
-                Ok(summary) => {
-                    if !quiet {
-                        println!(
-                            "{}: {} steps to t = {} s in {:.2} s; {} grains, {} lost; output in {}",
-                            summary.case,
-                            summary.steps,
-                            summary.simulated_time,
-                            summary.wall_time,
-                            summary.grains,
-                            summary.grains_lost,
-                            out.display()
-                        );
-                    }
-                    ExitCode::SUCCESS
-                }
-                Err(e) => {
-                    eprintln!(
-                        "error: run stopped: {e}\n(last state and summary written to {})",
-                        out.display()
-                    );
-                    ExitCode::from(EXIT_RUN)
-                }
-            }
-        }
-        Command::Check { case, overrides } => match load_case(&case, &overrides) {
-            Ok((_, sim)) => {
-                println!(
-                    "{}: ok — {} grains, {} walls; contact `{}`, fluid `{}`, scenario `{}`",
-                    case.display(),
-                    sim.state.grains.len(),
-                    sim.state.walls.len(),
-                    sim.plugins.contact,
-                    sim.plugins.fluid,
-                    sim.plugins.scenario
-                );
-                ExitCode::SUCCESS
-            }
-            Err(e) => {
-                eprintln!("error: {e}");
-                ExitCode::from(EXIT_INPUT)
-            }
-        },
+        } => run_case::run(run_case::RunArgs {
+            case,
+            out,
+            overrides,
+            quiet,
+            force,
+            resume,
+        }),
+        Command::Check { case, overrides } => run_case::check(&case, &overrides),
         Command::Compare {
             case,
             contact,
             out,
             overrides,
-        } => {
-            let out = out.unwrap_or_else(|| compare::default_out(&case));
-            let rows = match compare::compare(&case, &contact, &overrides, &out) {
-                Ok(rows) => rows,
-                Err(e) => {
-                    eprintln!("error: {e}");
-                    return ExitCode::from(EXIT_INPUT);
-                }
-            };
-            print!("{}", compare::table(&rows));
-            let csv = out.join("compare.csv");
-            if let Err(e) = compare::write_csv(&rows, &csv) {
-                eprintln!("error: cannot write {}: {e}", csv.display());
-                return ExitCode::from(EXIT_RUN);
-            }
-            println!("table written to {}", csv.display());
-            match rows.iter().all(|r| r.status == "completed") {
-                true => ExitCode::SUCCESS,
-                false => ExitCode::from(EXIT_RUN),
-            }
-        }
+        } => compare::command(&case, &contact, out, &overrides),
         Command::Sweep(args) => sweep::command(args),
         Command::Stats { out_dir, columns } => stats::command(&out_dir, &columns),
-        Command::Plugins => {
-            let registry = builtin_registry();
-            let families: [(&str, Vec<(&str, &str)>); 4] = [
-                (
-                    "contact.solver",
-                    registry
-                        .contact
-                        .iter()
-                        .map(|(n, e)| (*n, e.description))
-                        .collect(),
-                ),
-                ("fluid.solver", {
-                    let mut v = vec![(
-                        sablier_framework::registry::NO_FLUID,
-                        "no fluid: a dry scene builds no mesh and no porosity",
-                    )];
-                    v.extend(registry.fluid.iter().map(|(n, e)| (*n, e.description)));
-                    v
-                }),
-                (
-                    "drag.law",
-                    registry
-                        .drag
-                        .iter()
-                        .map(|(n, e)| (*n, e.description))
-                        .collect(),
-                ),
-                (
-                    "scenario.kind",
-                    registry
-                        .scenario
-                        .iter()
-                        .map(|(n, e)| (*n, e.description))
-                        .collect(),
-                ),
-            ];
-            for (family, entries) in families {
-                println!("{family}:");
-                if entries.is_empty() {
-                    println!("  (none registered)");
-                }
-                for (name, description) in entries {
-                    println!("  {name:<16} {description}");
-                }
-            }
-            ExitCode::SUCCESS
-        }
+        Command::Plugins => plugins::command(),
     }
 }
