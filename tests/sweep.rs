@@ -258,3 +258,46 @@ fn bad_sweeps_are_refused_with_exit_code_2() {
         stderr(&output)
     );
 }
+
+#[test]
+fn a_point_that_fails_midway_is_marked_with_its_error_and_retried_on_resume() {
+    // One contact sweep per step cannot converge the settling pile: that point stops at
+    // its first hard step; the default cap completes.
+    let dir = common::scratch("sweep-midway");
+    let case = common::case("box_pile.toml").display().to_string();
+    let args: Vec<String> = [
+        "sweep",
+        &case,
+        "--set",
+        "case.end_time=0.05",
+        "--set",
+        "case.max_step_retries=0",
+        "--set",
+        "case.vtk=false",
+        "--param",
+        "contact.nscd.max_iterations=[1, 2000]",
+        "--out",
+        &dir.display().to_string(),
+    ]
+    .map(String::from)
+    .to_vec();
+    let first = sablier(&args);
+    assert_eq!(first.status.code(), Some(1), "{}", stderr(&first));
+    let (header, rows) = table(&dir);
+    let [status, error] = ["status", "error"].map(|c| header.iter().position(|h| h == c).unwrap());
+    assert_eq!(
+        (rows[0][status].as_str(), rows[1][status].as_str()),
+        ("failed", "completed")
+    );
+    assert!(
+        rows[0][error].contains("contact solve did not converge"),
+        "{:?}",
+        rows[0]
+    );
+    let again = sablier(&args);
+    assert!(
+        stderr(&again).contains("1 already done, 0 refused at load, 1 to run"),
+        "{}",
+        stderr(&again)
+    );
+}
