@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use super::grid::{Manifest, Point};
 use super::table::point_state;
+use crate::signals::{self, INTERRUPT};
 
 /// Counts for the progress line.
 struct Progress {
@@ -68,10 +69,16 @@ pub fn run(dir: &Path, manifest: &Manifest, jobs: usize) -> BTreeMap<usize, Stri
         failed: 0,
     });
     let errors = Mutex::new(BTreeMap::new());
+    signals::install();
     std::thread::scope(|scope| {
         for _ in 0..jobs {
             scope.spawn(|| {
                 while let Some(point) = pending.get(next.fetch_add(1, Ordering::SeqCst)) {
+                    // After SIGINT/SIGTERM the running points checkpoint and stop (the
+                    // signal reaches them too); no new one starts, and the table is written.
+                    if INTERRUPT.load(Ordering::SeqCst) {
+                        break;
+                    }
                     let clock = Instant::now();
                     let outcome = run_point(&exe, dir, manifest, point, threads.as_deref());
                     let ok = outcome.is_ok();
