@@ -77,7 +77,7 @@ fn mser5_cuts_an_exponential_transient() {
     // x = 10 σ e^{−n/500} + AR(1, a = 0.5): the transient adds 10 σ · 500 / n = 0.25 σ to
     // the whole series' mean, about 20 of its standard errors. MSER-5's cut balances the
     // bias left against the variance lost, so about one standard error of bias stays
-    // (1.3 on average over these seeds); a cut at one e-fold would leave 7.
+    // (1.4 on average over these seeds, against 18 uncut); a cut at one e-fold leaves 7.
     let (a, n, decay): (f64, usize, f64) = (0.5, 20_000, 500.0);
     let sigma = 1.0 / (1.0 - a * a).sqrt();
     let seeds = 20;
