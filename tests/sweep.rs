@@ -1,7 +1,8 @@
 //! `sablier sweep` on the inclined plane (a 2 × 2 grid of angle and friction, one
 //! friction refused): the table's rows, the refused points marked failed while the others
 //! run, a resumed sweep that recomputes nothing, and a planned sweep run by a plain shell
-//! loop in place of SLURM whose collected table equals the local one.
+//! loop in place of SLURM whose collected table equals the local one; a point failing
+//! midway, and an interrupted point that goes on from its checkpoint (box pile).
 
 mod common;
 
@@ -299,5 +300,82 @@ fn a_point_that_fails_midway_is_marked_with_its_error_and_retried_on_resume() {
         stderr(&again).contains("1 already done, 0 refused at load, 1 to run"),
         "{}",
         stderr(&again)
+    );
+}
+
+#[test]
+fn an_interrupted_point_goes_on_from_its_checkpoint() {
+    // The settings of tests/signals.rs, under which a resumed box pile ends in the
+    // uninterrupted run's bits.
+    let sets = [
+        "contact.nscd.warm_start=false",
+        "contact.nscd.polish=\"off\"",
+        "case.output_every=0.01",
+        "case.end_time=0.6",
+        "case.vtk=false",
+    ];
+    let case = common::case("box_pile.toml").display().to_string();
+    let dir = common::scratch("sweep-interrupted");
+    let point = dir.join("point-0");
+    let mut args: Vec<String> = vec!["sweep".into(), case.clone()];
+    for set in sets {
+        args.extend(["--set".into(), set.into()]);
+    }
+    args.extend(["--param", "case.dt_max=[1e-3]"].map(String::from));
+    // A planned sweep (the folder is the sweep's), whose point 0 is started by hand as
+    // the sweep would start it and stopped by SIGINT.
+    let plan = [
+        args.clone(),
+        vec!["--plan".into(), dir.display().to_string()],
+    ]
+    .concat();
+    assert!(sablier(&plan).status.success());
+    let mut run = Command::new(SABLIER);
+    run.args(["run", &case]);
+    for set in sets.iter().chain(&["case.dt_max=1e-3"]) {
+        run.args(["--set", set]);
+    }
+    let mut child = run
+        .arg("--out")
+        .arg(&point)
+        .arg("--quiet")
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let rows =
+        || std::fs::read_to_string(point.join("series.csv")).map_or(0, |t| t.lines().count());
+    while rows() < 4 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    unsafe { libc::kill(child.id() as i32, libc::SIGINT) };
+    assert_eq!(child.wait().unwrap().code(), Some(130));
+    args.extend(["--out".into(), dir.display().to_string()]);
+    let sweep = sablier(&args);
+    assert!(sweep.status.success(), "{}", stderr(&sweep));
+    assert!(
+        stderr(&sweep).contains("point-0 completed (resumed from its checkpoint)"),
+        "{}",
+        stderr(&sweep)
+    );
+    // The resumed point ends where one uninterrupted run ends.
+    let whole = common::scratch("sweep-uninterrupted");
+    let mut args: Vec<String> = vec!["run".into(), case];
+    for set in sets.iter().chain(&["case.dt_max=1e-3"]) {
+        args.extend(["--set".into(), set.to_string()]);
+    }
+    args.extend([
+        "--out".into(),
+        whole.display().to_string(),
+        "--quiet".into(),
+    ]);
+    assert!(sablier(&args).status.success());
+    let summary = |dir: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap()
+    };
+    assert_eq!(summary(&point)["state_hash"], summary(&whole)["state_hash"]);
+    let series = |dir: &Path| std::fs::read(dir.join("series.csv")).unwrap();
+    assert!(
+        series(&point) == series(&whole),
+        "the resumed series differs"
     );
 }

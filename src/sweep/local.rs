@@ -1,6 +1,7 @@
 //! Running a sweep's points on this machine: each point is `sablier run CASE --set ...
 //! --out DIR/point-K --quiet` in a child process of this same binary, `jobs` at a time.
-//! A point whose `summary.json` says completed with the point's case hash is skipped.
+//! A point whose `summary.json` says completed with the point's case hash is skipped; one
+//! that says interrupted, with the hash and a checkpoint, goes on with `--resume`.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -10,7 +11,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 use super::grid::{Manifest, Point};
-use super::table::point_state;
+use super::table::{INTERRUPTED, point_state};
 use crate::signals::{self, INTERRUPT};
 
 /// Counts for the progress line.
@@ -23,7 +24,8 @@ struct Progress {
 
 impl Progress {
     /// "point-3 completed in 2.1 s; 4/8 done, 1 failed, elapsed 10.2 s, ETA 12.0 s".
-    fn report(&mut self, point: &Point, ok: bool, seconds: f64) {
+    fn report(&mut self, point: &Point, outcome: &Result<bool, String>, seconds: f64) {
+        let ok = outcome.is_ok();
         self.done += 1;
         self.failed += usize::from(!ok);
         let elapsed = self.started.elapsed().as_secs_f64();
@@ -31,7 +33,11 @@ impl Progress {
         eprintln!(
             "sweep: {} {} in {seconds:.1} s; {}/{} done, {} failed, elapsed {elapsed:.1} s, ETA {eta:.1} s",
             point.folder(),
-            if ok { "completed" } else { "failed" },
+            match outcome {
+                Ok(true) => "completed (resumed from its checkpoint)",
+                Ok(false) => "completed",
+                Err(_) => "failed",
+            },
             self.done,
             self.total,
             self.failed
@@ -81,18 +87,16 @@ pub fn run(dir: &Path, manifest: &Manifest, jobs: usize) -> BTreeMap<usize, Stri
                     }
                     let clock = Instant::now();
                     let outcome = run_point(&exe, dir, manifest, point, threads.as_deref());
-                    let ok = outcome.is_ok();
+                    let seconds = clock.elapsed().as_secs_f64();
+                    let mut shown = progress.lock().expect("no panic holds it");
+                    shown.report(point, &outcome, seconds);
+                    drop(shown);
                     if let Err(e) = outcome {
                         errors
                             .lock()
                             .expect("no panic holds it")
                             .insert(point.index, e);
                     }
-                    let seconds = clock.elapsed().as_secs_f64();
-                    progress
-                        .lock()
-                        .expect("no panic holds it")
-                        .report(point, ok, seconds);
                 }
             });
         }
@@ -110,23 +114,25 @@ fn threads_per_point(jobs: usize) -> Option<String> {
     Some((cores / jobs).max(1).to_string())
 }
 
-/// Runs one point; the error is the child's error text when it failed.
+/// Runs one point: whether it resumed, or the child's error text when it failed.
 fn run_point(
     exe: &Path,
     dir: &Path,
     manifest: &Manifest,
     point: &Point,
     threads: Option<&str>,
-) -> Result<(), String> {
+) -> Result<bool, String> {
     let mut command = Command::new(exe);
     command.arg("run").arg(&manifest.case);
     for o in point.overrides(manifest) {
         command.arg("--set").arg(o);
     }
-    command
-        .arg("--out")
-        .arg(dir.join(point.folder()))
-        .arg("--quiet");
+    let folder = dir.join(point.folder());
+    // An interrupted point of this case goes on from its checkpoint.
+    let resume =
+        point_state(dir, point).1 == INTERRUPTED && folder.join("checkpoint.bin").is_file();
+    let flag = if resume { "--resume" } else { "--out" };
+    command.arg(flag).arg(folder).arg("--quiet");
     if let Some(threads) = threads {
         command.env("RAYON_NUM_THREADS", threads);
     }
@@ -134,7 +140,7 @@ fn run_point(
         .output()
         .map_err(|e| format!("cannot start {}: {e}", exe.display()))?;
     if output.status.success() {
-        return Ok(());
+        return Ok(resume);
     }
     let stderr = String::from_utf8_lossy(&output.stderr);
     let message = stderr

@@ -19,6 +19,9 @@ pub struct Row {
     pub note: String,
 }
 
+/// The error cell of a point interrupted by a signal (of this case: it can resume).
+pub const INTERRUPTED: &str = "interrupted";
+
 /// What the point's `summary.json` says: completed with this hash, failed, or not run.
 pub fn point_state(dir: &Path, point: &Point) -> (&'static str, String) {
     if let Some(reason) = &point.refused {
@@ -43,6 +46,7 @@ pub fn point_state(dir: &Path, point: &Point) -> (&'static str, String) {
     match field("status") {
         "completed" => ("completed", String::new()),
         "failed" => ("failed", field("error").to_owned()),
+        "interrupted" => ("not run", INTERRUPTED.to_owned()),
         other => ("not run", format!("status {other}")),
     }
 }
