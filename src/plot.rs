@@ -72,13 +72,10 @@ pub fn error_bar_plot(
     if x0 > x1 {
         return Err("nothing to plot".into());
     }
-    let pad = |lo: f64, hi: f64| {
-        let d = if hi > lo {
-            0.08 * (hi - lo)
-        } else {
-            0.5 * lo.abs().max(1.0)
-        };
-        lo - d..hi + d
+    // Room above for the legend box.
+    let pad = |lo: f64, hi: f64, top: f64| {
+        let d = if hi > lo { hi - lo } else { lo.abs().max(1.0) };
+        lo - 0.08 * d..hi + top * d
     };
     let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
     root.fill(&WHITE)?;
@@ -87,7 +84,7 @@ pub fn error_bar_plot(
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(80)
-        .build_cartesian_2d(pad(x0, x1), pad(y0, y1))?;
+        .build_cartesian_2d(pad(x0, x1, 0.08), pad(y0, y1, 0.3))?;
     chart
         .configure_mesh()
         .label_style(("sans-serif", 16))
