@@ -94,6 +94,20 @@ impl GradedRectangle {
         sum
     }
 
+    /// Checks the parameters and that `size` asks for at most [`MAX_TRIANGLES`]; returns
+    /// the estimated triangle count.
+    pub(crate) fn check_field(&self, size: &dyn Fn(Vec2) -> f64) -> Result<f64, GenerateError> {
+        self.check()?;
+        let estimate = self.estimated_triangles(size);
+        if estimate > MAX_TRIANGLES {
+            let message = format!(
+                "this field gives about {estimate:.1e} triangles, more than {MAX_TRIANGLES:.0e}"
+            );
+            return Err(GenerateError::parameter("h_min", message));
+        }
+        Ok(estimate)
+    }
+
     pub(crate) fn clamped(&self, size: &dyn Fn(Vec2) -> f64, p: Vec2) -> f64 {
         let h = size(p);
         if h.is_nan() {
@@ -105,14 +119,7 @@ impl GradedRectangle {
 
     /// The mesh of the rectangle whose edges follow `size` (clamped to [h_min, h_max]).
     pub fn mesh(&self, size: &dyn Fn(Vec2) -> f64) -> Result<Mesh, GenerateError> {
-        self.check()?;
-        let estimate = self.estimated_triangles(size);
-        if estimate > MAX_TRIANGLES {
-            let message = format!(
-                "this field gives about {estimate:.1e} triangles, more than {MAX_TRIANGLES:.0e}"
-            );
-            return Err(GenerateError::parameter("h_min", message));
-        }
+        let estimate = self.check_field(size)?;
         let h = |p: Vec2| self.clamped(size, p);
         let outline = self.outline(&h);
         let constraints: Vec<_> = refine::closed_polygon(0, outline.len()).collect();

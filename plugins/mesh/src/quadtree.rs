@@ -22,7 +22,6 @@ use std::collections::{BTreeMap, HashSet};
 
 use sablier_framework::Vec2;
 
-use crate::channel::MAX_TRIANGLES;
 use crate::graded::GradedRectangle;
 use crate::rectangle::RECTANGLE_TAGS;
 use crate::{BoundaryEdge, GenerateError, Mesh};
@@ -113,14 +112,7 @@ impl GradedRectangle {
     /// The rectangle meshed on a balanced quadtree to `size` (clamped to
     /// [`h_min`, `h_max`]); see the module's description.
     pub fn quadtree_mesh(&self, size: &dyn Fn(Vec2) -> f64) -> Result<Mesh, GenerateError> {
-        self.check()?;
-        let estimate = self.estimated_triangles(size);
-        if estimate > MAX_TRIANGLES {
-            let message = format!(
-                "this field gives about {estimate:.1e} triangles, more than {MAX_TRIANGLES:.0e}"
-            );
-            return Err(GenerateError::parameter("h_min", message));
-        }
+        self.check_field(size)?;
         let lattice = Lattice::new(self);
         let mut leaves = refined_leaves(&lattice, &|p| self.clamped(size, p));
         balance(&lattice, &mut leaves);
