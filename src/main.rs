@@ -32,24 +32,7 @@ struct Cli {
 #[derive(Subcommand)]
 enum Command {
     /// Run a case and write summary.json, series.csv and ParaView files.
-    Run {
-        case: PathBuf,
-        /// Output folder. Default: out/<case file name>.
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Override a case value, e.g. --set contact.nscd.tolerance=1e-6 (repeatable).
-        #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
-        overrides: Vec<String>,
-        /// Print nothing but errors.
-        #[arg(long, short)]
-        quiet: bool,
-        /// Write into a non-empty folder that Sablier did not write (its files stay).
-        #[arg(long)]
-        force: bool,
-        /// Continue the run in OUT_DIR from its checkpoint, appending to its outputs.
-        #[arg(long, value_name = "OUT_DIR", conflicts_with_all = ["out", "force"])]
-        resume: Option<PathBuf>,
-    },
+    Run(run_case::RunArgs),
     /// Check a case without running it.
     Check {
         case: PathBuf,
@@ -87,21 +70,7 @@ enum Command {
 
 fn main() -> ExitCode {
     match Cli::parse().command {
-        Command::Run {
-            case,
-            out,
-            overrides,
-            quiet,
-            force,
-            resume,
-        } => run_case::run(run_case::RunArgs {
-            case,
-            out,
-            overrides,
-            quiet,
-            force,
-            resume,
-        }),
+        Command::Run(args) => run_case::run(args),
         Command::Check { case, overrides } => run_case::check(&case, &overrides),
         Command::Compare {
             case,

@@ -12,12 +12,23 @@ use sablier_framework::run::RunControl;
 use crate::{EXIT_INPUT, EXIT_RUN, progress, signals};
 
 /// What `sablier run` was given.
+#[derive(clap::Args)]
 pub struct RunArgs {
     pub case: PathBuf,
+    /// Output folder. Default: out/<case file name>.
+    #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Override a case value, e.g. --set contact.nscd.tolerance=1e-6 (repeatable).
+    #[arg(long = "set", value_name = "KEY.PATH=VALUE")]
     pub overrides: Vec<String>,
+    /// Print nothing but errors.
+    #[arg(long, short)]
     pub quiet: bool,
+    /// Write into a non-empty folder that Sablier did not write (its files stay).
+    #[arg(long)]
     pub force: bool,
+    /// Continue the run in OUT_DIR from its checkpoint, appending to its outputs.
+    #[arg(long, value_name = "OUT_DIR", conflicts_with_all = ["out", "force"])]
     pub resume: Option<PathBuf>,
 }
 
