@@ -76,7 +76,7 @@ pub struct FemParams {
 
 /// `[fluid.remesh]`: every `every` fluid steps the rectangle is meshed again, edge length
 /// `fine` within `band` of the grains, growing by `grading` per unit distance beyond, up
-/// to `coarse`; the fluid is carried over and projected back onto continuity.
+/// to `coarse`; the fluid is carried over with the divergence it had (`crate::remesh`).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct RemeshSpec {
