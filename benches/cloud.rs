@@ -248,22 +248,15 @@ fn plot(variants: &[(String, Vec<String>)], measured: &[Vec<Run>], path: &Path) 
             ("sans-serif", 16),
         )
     }))?;
-    for (level, colour, name) in [
+    let levels = [
         (
             MIGFLOW_PARDISO_MS,
             RED,
             "MigFlow 1.4, PARDISO (88; scipy: 1453)",
         ),
         (AIM_MS, BLACK, "aim (10)"),
-    ] {
-        chart
-            .draw_series(LineSeries::new(
-                [(0.0, level), (n + 1.5, level)],
-                colour.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
-    }
+    ];
+    common::draw_levels(&mut chart, &levels, n + 1.5)?;
     common::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present()?;
     Ok(())

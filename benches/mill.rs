@@ -204,18 +204,11 @@ fn plot(runs: &[MillRun], variant: &str, path: &Path) -> PlotResult {
         let label = format!("{v:.2}");
         Text::new(label, (k as f64 + 0.85, v + 0.05 * top), ("sans-serif", 16))
     }))?;
-    for (level, colour, name) in [
+    let levels = [
         (MIGFLOW_MS_PER_MS, RED, "MigFlow 1.4 (33.7)"),
         (GOAL_MS_PER_MS, BLACK, "10x goal (3.37)"),
-    ] {
-        chart
-            .draw_series(LineSeries::new(
-                [(0.0, level), (n + 2.0, level)],
-                colour.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
-    }
+    ];
+    common::draw_levels(&mut chart, &levels, n + 2.0)?;
     common::draw_legend(&mut chart, SeriesLabelPosition::UpperRight)?;
     root.present()?;
     Ok(())

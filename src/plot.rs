@@ -4,6 +4,7 @@
 use std::path::Path;
 use std::sync::Once;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::FontStyle;
 
@@ -26,6 +27,29 @@ pub fn register_font() {
                 .unwrap_or_else(|_| panic!("DejaVu Sans loads"));
         }
     });
+}
+
+/// Draws each of `levels` (value, colour, legend label) as a horizontal line across
+/// x ∈ [0, `x_end`] of a chart on f64 axes: a peer's time or an aim beside the bars.
+pub fn draw_levels<'a, DB>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    levels: &[(f64, RGBColor, &str)],
+    x_end: f64,
+) -> PlotResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+{
+    for &(level, colour, name) in levels {
+        chart
+            .draw_series(LineSeries::new(
+                [(0.0, level), (x_end, level)],
+                colour.stroke_width(2),
+            ))?
+            .label(name)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
+    }
+    Ok(())
 }
 
 /// Draws the series labels of `chart` in a framed box at `position`.

@@ -231,4 +231,4 @@ pub fn text(value: impl Display) -> String {
 }
 
 #[allow(unused_imports)]
-pub use sablier::plot::{PlotResult, draw_legend, register_font};
+pub use sablier::plot::{PlotResult, draw_legend, draw_levels, register_font};
