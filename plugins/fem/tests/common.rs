@@ -32,3 +32,19 @@ pub fn mesh_table(fluid: &mut toml::Table) -> &mut toml::Table {
         .and_then(toml::Value::as_table_mut)
         .expect("[fluid.mesh]")
 }
+
+/// `cavity.toml` on a 24 × 24 mesh, without probes, with the given `[fluid]` keys.
+#[allow(dead_code)] // not every test binary uses the cavity
+pub fn cavity_24(keys: &[(&str, toml::Value)]) -> FemFluid {
+    let table = fluid_table("cavity.toml", |fluid| {
+        mesh_table(fluid).insert(
+            "cells".into(),
+            toml::Value::Array(vec![24.into(), 24.into()]),
+        );
+        fluid.remove("probes");
+        for (key, value) in keys {
+            fluid.insert((*key).into(), value.clone());
+        }
+    });
+    build(&table, Vec2::zeros())
+}

@@ -12,19 +12,9 @@ use sablier_framework::Vec2;
 /// A 24 × 24 cavity at Re = 100 with one Newton step per time step, so that every
 /// linear solve's error stays in the fields, and the given `[fluid]` keys.
 fn cavity(keys: &[(&str, toml::Value)]) -> FemFluid {
-    let table = common::fluid_table("cavity.toml", |fluid| {
-        let mesh = common::mesh_table(fluid);
-        mesh.insert(
-            "cells".into(),
-            toml::Value::Array(vec![24.into(), 24.into()]),
-        );
-        fluid.remove("probes");
-        fluid.insert("newton_iterations".into(), 1.into());
-        for (key, value) in keys {
-            fluid.insert((*key).into(), value.clone());
-        }
-    });
-    common::build(&table, Vec2::zeros())
+    let mut keys = keys.to_vec();
+    keys.insert(0, ("newton_iterations", 1.into()));
+    common::cavity_24(&keys)
 }
 
 fn direct() -> FemFluid {

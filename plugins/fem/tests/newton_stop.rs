@@ -5,21 +5,13 @@
 mod common;
 
 use sablier_fem::plugin::FemFluid;
-use sablier_framework::Vec2;
 
 /// A 24 × 24 cavity, converged steps (at most 10 Newton iterations, tolerance 1e-8).
 fn cavity(error_estimate: bool) -> FemFluid {
-    let table = common::fluid_table("cavity.toml", |fluid| {
-        let mesh = common::mesh_table(fluid);
-        mesh.insert(
-            "cells".into(),
-            toml::Value::Array(vec![24.into(), 24.into()]),
-        );
-        fluid.remove("probes");
-        fluid.insert("newton_iterations".into(), 10.into());
-        fluid.insert("newton_error_estimate".into(), error_estimate.into());
-    });
-    common::build(&table, Vec2::zeros())
+    common::cavity_24(&[
+        ("newton_iterations", 10.into()),
+        ("newton_error_estimate", error_estimate.into()),
+    ])
 }
 
 /// Largest velocity difference relative to the largest velocity, and the same for p.
