@@ -137,30 +137,41 @@ fn least_outside(grid: &TriangleGrid, p: Vec2, near: &mut Vec<usize>) -> usize {
 /// (V_a = Σ |T| / 3, the lumped volume) interpolated by `map` to the nodes of `new`,
 /// times their lumped volumes: the projection's source ([`Continuity::source`]).
 pub fn carried_divergence(old: &Mesh, velocity: &[Vec2], map: &NodeMap, new: &Mesh) -> Vec<f64> {
-    let (divergence, volume) = weak_divergence(old, velocity);
-    let density: Vec<f64> = divergence.iter().zip(&volume).map(|(b, v)| b / v).collect();
-    let (_, new_volume) = weak_divergence(new, &vec![Vec2::zeros(); new.nodes().len()]);
+    let density: Vec<f64> = weak_divergence(old, velocity)
+        .iter()
+        .zip(&lumped_volumes(old))
+        .map(|(b, v)| b / v)
+        .collect();
     map.scalar(&density)
         .iter()
-        .zip(&new_volume)
+        .zip(&lumped_volumes(new))
         .map(|(d, v)| d * v)
         .collect()
 }
 
-/// ∫ N_a ∇·u per node (P1: ∇·u is constant on each triangle, ∫_T N_a = |T| / 3) and the
-/// lumped volumes V_a.
-fn weak_divergence(mesh: &Mesh, velocity: &[Vec2]) -> (Vec<f64>, Vec<f64>) {
-    let n = mesh.nodes().len();
-    let (mut divergence, mut volume) = (vec![0.0; n], vec![0.0; n]);
+/// ∫ N_a ∇·u per node (P1: ∇·u is constant on each triangle, ∫_T N_a = |T| / 3).
+fn weak_divergence(mesh: &Mesh, velocity: &[Vec2]) -> Vec<f64> {
+    let mut divergence = vec![0.0; mesh.nodes().len()];
     for &nodes in mesh.triangles() {
         let tri = P1Triangle::new(mesh.nodes(), nodes);
         let div: f64 = (0..3).map(|b| tri.grad[b].dot(&velocity[nodes[b]])).sum();
         for a in nodes {
             divergence[a] += tri.area / 3.0 * div;
-            volume[a] += tri.area / 3.0;
         }
     }
-    (divergence, volume)
+    divergence
+}
+
+/// The lumped volumes V_a = Σ |T| / 3 over the triangles holding node a.
+fn lumped_volumes(mesh: &Mesh) -> Vec<f64> {
+    let mut volume = vec![0.0; mesh.nodes().len()];
+    for &nodes in mesh.triangles() {
+        let area = P1Triangle::new(mesh.nodes(), nodes).area;
+        for a in nodes {
+            volume[a] += area / 3.0;
+        }
+    }
+    volume
 }
 
 /// What a remeshing did.
