@@ -98,7 +98,7 @@ fn run_sablier(end_time: f64, out: &Path) -> Row {
         grains_lost: s.grains_lost,
         grains_into_walls: None,
         max_overlap,
-        tolerance: s.solver.tolerance,
+        tolerance: s.solver.tolerance.expect("NSCD has a tolerance"),
     }
 }
 

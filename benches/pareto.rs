@@ -259,7 +259,7 @@ fn run_point(scene: &Scene, setting: &Setting) -> (Point, Series) {
             "completed".to_string(),
             s.steps,
             s.grains_lost,
-            s.solver.tolerance,
+            s.solver.tolerance.unwrap_or(f64::NAN),
         ),
         Err(e) => {
             println!("{} / {}: failed: {e}", scene.name, setting.label);

@@ -25,8 +25,9 @@ fn column_rests_exactly(n: usize) {
     let floor = series.numbers("wall.floor.fy");
     let kinetic = series.numbers("kinetic_energy");
     let overlap = series.numbers("max_penetration");
+    let tolerance = summary.solver.tolerance.expect("NSCD has a tolerance");
     for k in 0..times.len() {
-        assert!(overlap[k] <= summary.solver.tolerance, "t = {}", times[k]);
+        assert!(overlap[k] <= tolerance, "t = {}", times[k]);
         if times[k] < 1.0 - 1e-9 {
             continue;
         }
@@ -78,6 +79,7 @@ fn a_settling_bed_throws_little_work_away() {
         .iter()
         .zip(series.numbers("max_penetration"))
     {
-        assert!(p <= solver.tolerance, "t = {t}: overlap {p:e} m");
+        let tolerance = solver.tolerance.expect("NSCD has a tolerance");
+        assert!(p <= tolerance, "t = {t}: overlap {p:e} m");
     }
 }

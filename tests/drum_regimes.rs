@@ -36,7 +36,11 @@ fn settled_rows(froude: f64, end: f64, settled: f64) -> (Vec<String>, Vec<f64>, 
         .expect("rows after settling");
     let regimes = series.texts("regime").split_off(first);
     let overlaps = series.numbers("max_penetration").split_off(first);
-    (regimes, overlaps, summary.solver.tolerance)
+    (
+        regimes,
+        overlaps,
+        summary.solver.tolerance.expect("NSCD has a tolerance"),
+    )
 }
 
 fn regimes(froude: f64, end: f64, settled: f64) -> Vec<String> {

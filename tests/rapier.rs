@@ -180,6 +180,51 @@ fn rapier_is_deterministic() {
     assert_eq!(read(&first), read(&second));
 }
 
+/// Rapier measures no residual and has no tolerance: its reports leave them out rather
+/// than writing a placeholder. Every number in `summary.json` is finite, the only null
+/// is the absent error, and no cell of `series.csv` is NaN.
+#[test]
+fn rapier_reports_hold_no_placeholder_numbers() {
+    let overrides = [RAPIER, "case.end_time=0.2", "case.vtk=false"];
+    let (summary, _, out) = run(&case("box_pile.toml"), &overrides, "rapier_finite");
+    assert!(summary.solver.max_residual.is_none() && summary.solver.tolerance.is_none());
+    let text = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    check_finite(&json, "summary");
+    assert!(json["solver"].get("tolerance").is_none(), "{text}");
+    let series = std::fs::read_to_string(out.join("series.csv")).unwrap();
+    for (row, line) in series.lines().enumerate().skip(1) {
+        for cell in line.split(',') {
+            let lower = cell.to_ascii_lowercase();
+            assert!(
+                !lower.contains("nan") && !lower.contains("inf"),
+                "row {row}: {line}"
+            );
+        }
+    }
+}
+
+fn check_finite(value: &serde_json::Value, path: &str) {
+    match value {
+        serde_json::Value::Null => assert!(path.ends_with(".error"), "{path} is null"),
+        serde_json::Value::Number(n) => {
+            let x = n.as_f64().unwrap();
+            assert!(x.is_finite(), "{path} = {x}");
+        }
+        serde_json::Value::Array(items) => {
+            for (k, item) in items.iter().enumerate() {
+                check_finite(item, &format!("{path}[{k}]"));
+            }
+        }
+        serde_json::Value::Object(fields) => {
+            for (key, field) in fields {
+                check_finite(field, &format!("{path}.{key}"));
+            }
+        }
+        _ => {}
+    }
+}
+
 fn check(overrides: &[&str]) -> (Option<i32>, String) {
     let mut command = Command::new(env!("CARGO_BIN_EXE_sablier"));
     command.arg("check").arg(case("inclined_plane.toml"));

@@ -46,7 +46,7 @@ const MODELS: &[Model] = &[
     Model {
         name: "nscd",
         overrides: &["contact.solver=nscd"],
-        allowance: |summary, _| summary.solver.tolerance,
+        allowance: |summary, _| summary.solver.tolerance.expect("NSCD has a tolerance"),
         known_limits: &[],
     },
     // rapier has no convergence tolerance: its soft contacts overlap by 0.5–1.3 % of a

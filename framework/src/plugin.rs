@@ -26,12 +26,13 @@ pub struct ContactReport {
     pub iterations: f64,
     /// Single-contact updates performed.
     pub updates: u64,
-    /// Largest length correction (m) of the last update of any contact.
-    pub residual: f64,
+    /// Largest length correction (m) of the last update of any contact; `None` for a
+    /// solver that measures no residual (rapier runs a fixed number of iterations).
+    pub residual: Option<f64>,
     /// Whether the residual fell below the solver's tolerance within its iteration cap.
     pub converged: bool,
-    /// The solver's convergence tolerance (m).
-    pub tolerance: f64,
+    /// The solver's convergence tolerance (m); `None` for a solver that has none.
+    pub tolerance: Option<f64>,
     /// Impulse of the grains on each wall over the step (N s per unit depth).
     pub wall_impulse: Vec<Vec2>,
     /// Active contacts per grain.
@@ -45,7 +46,8 @@ impl ContactReport {
         self.active_contacts = 0;
         self.iterations = 0.0;
         self.updates = 0;
-        self.residual = 0.0;
+        self.residual = Some(0.0);
+        self.tolerance = None;
         self.converged = true;
         self.wall_impulse.clear();
         self.wall_impulse.resize(walls, Vec2::zeros());

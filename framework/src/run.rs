@@ -33,7 +33,8 @@ struct Interval {
     wall_impulse: Vec<Vec2>,
     contacts: usize,
     iterations: f64,
-    residual: f64,
+    /// Largest residual reported in the interval; `None` if no solve measured one.
+    residual: Option<f64>,
 }
 
 struct Outputs {
@@ -347,17 +348,23 @@ fn log_step(
     dt: f64,
 ) -> Result<(), RunError> {
     let r = &ws.report;
+    let number = Observation::Number;
     let row = [
-        sim.state.time,
-        dt,
-        r.contacts as f64,
-        r.active_contacts as f64,
-        r.iterations,
-        r.updates as f64,
-        r.residual,
-        ws.retries as f64,
+        number(sim.state.time),
+        number(dt),
+        number(r.contacts as f64),
+        number(r.active_contacts as f64),
+        number(r.iterations),
+        number(r.updates as f64),
+        measured(r.residual),
+        number(ws.retries as f64),
     ];
-    log.row(&row.map(Observation::Number))
+    log.row(&row)
+}
+
+/// A residual's cell: empty where the solver measures none, never NaN.
+fn measured(residual: Option<f64>) -> Observation {
+    residual.map_or(Observation::Text(String::new()), Observation::Number)
 }
 
 fn accumulate(interval: &mut Interval, stats: &mut SolverStatistics, ws: &StepWorkspace, dt: f64) {
@@ -374,14 +381,24 @@ fn accumulate(interval: &mut Interval, stats: &mut SolverStatistics, ws: &StepWo
     }
     interval.contacts += report.contacts;
     interval.iterations += report.iterations;
-    interval.residual = interval.residual.max(report.residual);
+    interval.residual = larger(interval.residual, report.residual);
     stats.mean_contacts += report.contacts as f64;
     stats.max_contacts = stats.max_contacts.max(report.contacts);
     stats.mean_iterations += report.iterations;
     stats.max_iterations = stats.max_iterations.max(report.iterations);
     stats.contact_updates += report.updates;
-    stats.max_residual = stats.max_residual.max(report.residual);
-    stats.tolerance = report.tolerance;
+    stats.max_residual = larger(stats.max_residual, report.residual);
+    if report.tolerance.is_some() {
+        stats.tolerance = report.tolerance;
+    }
+}
+
+/// The larger of two residuals, either of which may be unmeasured.
+fn larger(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, y) => x.or(y),
+    }
 }
 
 fn write_frame(
@@ -416,11 +433,15 @@ fn write_frame(
         outputs.max_penetration,
         per_step(interval.contacts as f64),
         per_step(interval.iterations),
-        interval.residual,
     ]
     .into_iter()
     .map(Observation::Number)
     .collect();
+    // No step in the interval (the first row): no correction was made.
+    values.push(match interval.steps {
+        0 => Observation::Number(0.0),
+        _ => measured(interval.residual),
+    });
     for k in 0..state.walls.len() {
         let force = match interval.wall_impulse.get(k) {
             Some(impulse) if interval.duration > 0.0 => impulse / interval.duration,

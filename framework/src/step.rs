@@ -210,8 +210,9 @@ fn give_up(
             step: sim.state.steps,
             retries,
             dt,
-            residual: ws.report.residual,
-            tolerance: ws.report.tolerance,
+            // A solver that can miss its tolerance measures both.
+            residual: ws.report.residual.unwrap_or(f64::INFINITY),
+            tolerance: ws.report.tolerance.unwrap_or(0.0),
         },
         Rejection::TooFast { max_speed } => RunError::Stage {
             stage: "time step",

@@ -122,8 +122,8 @@ pub fn encode_stats(stats: &SolverStatistics, _ws: &StepWorkspace, e: &mut Encod
     e.f64(stats.mean_iterations);
     e.f64(stats.max_iterations);
     e.u64(stats.contact_updates);
-    e.f64(stats.max_residual);
-    e.f64(stats.tolerance);
+    encode_measured(stats.max_residual, e);
+    encode_measured(stats.tolerance, e);
 }
 
 pub fn decode_stats(_ws: &mut StepWorkspace, d: &mut Decoder) -> Decoded<SolverStatistics> {
@@ -133,8 +133,8 @@ pub fn decode_stats(_ws: &mut StepWorkspace, d: &mut Decoder) -> Decoded<SolverS
         mean_iterations: d.f64()?,
         max_iterations: d.f64()?,
         contact_updates: d.u64()?,
-        max_residual: d.f64()?,
-        tolerance: d.f64()?,
+        max_residual: decode_measured(d)?,
+        tolerance: decode_measured(d)?,
         ..SolverStatistics::default()
     })
 }
@@ -173,4 +173,15 @@ pub fn decode_marks(d: &mut Decoder) -> Decoded<OutputMarks> {
     }
     marks.checkpoint_time = d.f64()?;
     Ok(marks)
+}
+
+fn encode_measured(value: Option<f64>, e: &mut Encoder) {
+    e.bool(value.is_some());
+    e.f64(value.unwrap_or(0.0));
+}
+
+fn decode_measured(d: &mut Decoder) -> Decoded<Option<f64>> {
+    let measured = d.bool()?;
+    let value = d.f64()?;
+    Ok(measured.then_some(value))
 }

@@ -19,9 +19,13 @@ pub struct SolverStatistics {
     pub contact_updates: u64,
     /// Single-contact updates of attempts rejected and retried with a smaller dt.
     pub rejected_updates: u64,
-    /// Largest final residual of any accepted step (m).
-    pub max_residual: f64,
-    pub tolerance: f64,
+    /// Largest final residual of any accepted step (m); absent for a solver that
+    /// measures none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_residual: Option<f64>,
+    /// The contact solver's tolerance (m); absent for a solver that has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
     pub retried_steps: u64,
     /// Fluid steps taken (0 without a fluid); the grains sub-step within them.
     pub fluid_steps: u64,

@@ -437,7 +437,7 @@ impl ContactSolver for Nscd {
     fn solve(&mut self, problem: ContactProblem<'_>, report: &mut ContactReport) {
         let grains = problem.grains;
         report.reset(grains.len(), problem.walls.len());
-        report.tolerance = self.settings.tolerance;
+        report.tolerance = Some(self.settings.tolerance);
         load_bodies(grains, &mut self.bodies);
         if self.settings.polish != Polish::Off {
             self.free_bodies.clone_from(&self.bodies);
@@ -469,7 +469,7 @@ impl ContactSolver for Nscd {
             }
             report.updates = updates;
             report.iterations = updates as f64 / count as f64;
-            report.residual = self.last_correction.iter().copied().fold(0.0, f64::max);
+            report.residual = Some(self.last_correction.iter().copied().fold(0.0, f64::max));
             report.converged = converged;
         }
         self.finish(grains, report);

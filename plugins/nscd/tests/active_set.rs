@@ -75,7 +75,7 @@ fn solve(
         alert_distance: 0.1 * RADIUS,
     };
     solver.solve(problem, &mut report);
-    assert!(report.converged, "residual {:.3e}", report.residual);
+    assert!(report.converged, "residual {:?}", report.residual);
     report
 }
 

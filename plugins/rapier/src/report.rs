@@ -18,8 +18,8 @@ use crate::walls::vec2;
 /// - `iterations`: iterations × substeps (rapier runs a fixed number, no convergence
 ///   test); `updates`: solver contact points × substeps × (iterations + stabilisation
 ///   iterations).
-/// - `converged` is always true and `residual` and `tolerance` are NaN: rapier measures
-///   no residual.
+/// - `converged` is always true and `residual` and `tolerance` are absent: rapier
+///   measures no residual.
 /// - `wall_impulse`: impulse of the grains on each wall over the step, the sum over the
 ///   substeps of the normal and friction impulses of its contacts.
 pub(crate) fn fill_report(
@@ -31,8 +31,7 @@ pub(crate) fn fill_report(
 ) {
     report.reset(grains, walls);
     report.iterations = (settings.iterations * settings.substeps) as f64;
-    report.residual = f64::NAN;
-    report.tolerance = f64::NAN;
+    report.residual = None;
     report.converged = true;
     let physics = world.physics();
     let mut points = 0u64;

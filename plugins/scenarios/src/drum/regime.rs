@@ -105,9 +105,10 @@ impl RegimeMeter {
     pub fn record(&mut self, state: &State, report: &ContactReport, dt: f64) {
         let g = &state.grains;
         // Velocity differences within ten times what the contact tolerance leaves
-        // (tolerance / dt) are solver jitter, not flow: this matters for slow drums.
-        let bound =
-            (self.tolerance * self.omega.abs() * self.radius).max(10.0 * report.tolerance / dt);
+        // (tolerance / dt) are solver jitter, not flow: this matters for slow drums. A
+        // solver without a tolerance leaves only the drum's own bound.
+        let jitter = 10.0 * report.tolerance.unwrap_or(0.0) / dt;
+        let bound = (self.tolerance * self.omega.abs() * self.radius).max(jitter);
         let (mut active, mut free, mut flowing) = (0usize, 0usize, 0usize);
         for i in 0..g.len() {
             if g.lost[i] {
