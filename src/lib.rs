@@ -1,8 +1,11 @@
-//! The `sablier` binary's library side: the registry of built-in plugins, shared by the
-//! CLI, the integration tests and the benchmarks.
+//! The `sablier` binary's library side: the registry of built-in plugins and the
+//! command line, shared by the binary, the integration tests and the benchmarks. A
+//! binary of one's own with more plugins adds them to [`builtin_registry`] and hands the
+//! registry to [`cli::main`] (`examples/` does so).
 
 use std::path::Path;
 
+pub mod cli;
 pub mod plot;
 
 pub use sablier_framework as framework;
@@ -22,16 +25,30 @@ pub fn builtin_registry() -> Registry {
     registry
 }
 
-/// Reads and checks a case file with overrides, ready to run.
+/// Reads and checks a case file with overrides against the built-in plugins.
 pub fn load_case(
     path: &Path,
     overrides: &[String],
 ) -> Result<(CaseSource, Simulation), InputError> {
+    load_case_with(&builtin_registry(), path, overrides)
+}
+
+/// Reads and checks a case file with overrides against `registry`, ready to run.
+pub fn load_case_with(
+    registry: &Registry,
+    path: &Path,
+    overrides: &[String],
+) -> Result<(CaseSource, Simulation), InputError> {
+    let source = read_case(path, overrides)?;
+    let simulation = sablier_framework::build(&source, registry)?;
+    Ok((source, simulation))
+}
+
+/// Reads a case file and applies the overrides, without building its plugins.
+pub fn read_case(path: &Path, overrides: &[String]) -> Result<CaseSource, InputError> {
     let overrides = overrides
         .iter()
         .map(|o| Override::parse(o).map_err(|e| e.in_file(path)))
         .collect::<Result<Vec<_>, _>>()?;
-    let source = CaseSource::read(path, &overrides)?;
-    let simulation = sablier_framework::build(&source, &builtin_registry())?;
-    Ok((source, simulation))
+    CaseSource::read(path, &overrides)
 }

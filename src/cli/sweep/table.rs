@@ -4,11 +4,11 @@
 use std::collections::BTreeMap;
 use std::path::Path;
 
-use sablier::plot::{ErrorBars, error_bar_plot};
+use crate::plot::{ErrorBars, error_bar_plot};
 use sablier_framework::output::OutputFolder;
 
 use super::grid::{Manifest, Point};
-use crate::stats::column_stats;
+use crate::cli::stats::column_stats;
 
 /// A point's state in the table.
 pub struct Row {

@@ -4,12 +4,12 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use sablier::load_case;
-use sablier_framework::RunError;
+use crate::load_case_with;
 use sablier_framework::output::{FolderMode, OutputFolder};
 use sablier_framework::run::RunControl;
+use sablier_framework::{Registry, RunError};
 
-use crate::{EXIT_INPUT, EXIT_RUN, progress, signals};
+use crate::cli::{EXIT_INPUT, EXIT_RUN, progress, signals};
 
 /// What `sablier run` was given.
 #[derive(clap::Args)]
@@ -33,7 +33,7 @@ pub struct RunArgs {
 }
 
 /// The `run` subcommand.
-pub fn run(args: RunArgs) -> ExitCode {
+pub fn run(registry: &Registry, args: RunArgs) -> ExitCode {
     let RunArgs {
         case,
         out,
@@ -42,7 +42,7 @@ pub fn run(args: RunArgs) -> ExitCode {
         force,
         resume,
     } = args;
-    let (_, mut sim) = match load_case(&case, &overrides) {
+    let (_, mut sim) = match load_case_with(registry, &case, &overrides) {
         Ok(loaded) => loaded,
         Err(e) => {
             eprintln!("error: {e}");
@@ -115,8 +115,8 @@ pub fn run(args: RunArgs) -> ExitCode {
 }
 
 /// The `check` subcommand.
-pub fn check(case: &Path, overrides: &[String]) -> ExitCode {
-    match load_case(case, overrides) {
+pub fn check(registry: &Registry, case: &Path, overrides: &[String]) -> ExitCode {
+    match load_case_with(registry, case, overrides) {
         Ok((_, sim)) => {
             println!(
                 "{}: ok — {} grains, {} walls; contact `{}`, fluid `{}`, scenario `{}`",

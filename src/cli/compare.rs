@@ -18,11 +18,12 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use sablier::framework::output::Summary;
+use crate::framework::output::Summary;
 
-use crate::{EXIT_INPUT, EXIT_RUN};
-use sablier::framework::{InputError, Simulation, Vec2};
-use sablier::load_case;
+use crate::cli::{EXIT_INPUT, EXIT_RUN};
+use crate::framework::{InputError, Simulation, Vec2};
+use crate::load_case_with;
+use sablier_framework::Registry;
 
 /// One model's row.
 #[derive(Clone, Debug)]
@@ -43,6 +44,7 @@ pub struct Row {
 /// each into `out/<model>/`. Bad input (an unknown model, a bad override) is an
 /// `InputError` and nothing runs.
 pub fn compare(
+    registry: &Registry,
     case: &Path,
     models: &[String],
     overrides: &[String],
@@ -57,7 +59,7 @@ pub fn compare(
     for model in models {
         let mut with_model = overrides.to_vec();
         with_model.push(format!("contact.solver=\"{model}\""));
-        let (_, sim) = load_case(case, &with_model)?;
+        let (_, sim) = load_case_with(registry, case, &with_model)?;
         simulations.push(sim);
     }
     let mut rows = Vec::with_capacity(models.len());
@@ -65,7 +67,7 @@ pub fn compare(
         let dir = out.join(model);
         let start = Energy::of(&sim);
         let energy_source = sim.fluid.is_some() || sim.state.walls.iter().any(moves);
-        let result = sablier::framework::run::run(&mut sim, &dir, case, &mut |_| {});
+        let result = crate::framework::run::run(&mut sim, &dir, case, &mut |_| {});
         let end = Energy::of(&sim);
         let summary: Option<Summary> = result.as_ref().ok().cloned();
         let status = match &result {
@@ -93,7 +95,7 @@ pub fn compare(
     Ok(rows)
 }
 
-fn moves(wall: &sablier::framework::model::Wall) -> bool {
+fn moves(wall: &crate::framework::model::Wall) -> bool {
     wall.motion.velocity != Vec2::zeros() || wall.motion.angular_velocity != 0.0
 }
 
@@ -266,13 +268,14 @@ pub fn default_out(case: &Path) -> PathBuf {
 
 /// The `compare` subcommand: runs, prints the table and writes `DIR/compare.csv`.
 pub fn command(
+    registry: &Registry,
     case: &Path,
     contact: &[String],
     out: Option<PathBuf>,
     overrides: &[String],
 ) -> ExitCode {
     let out = out.unwrap_or_else(|| default_out(case));
-    let rows = match compare(case, contact, overrides, &out) {
+    let rows = match compare(registry, case, contact, overrides, &out) {
         Ok(rows) => rows,
         Err(e) => {
             eprintln!("error: {e}");

@@ -12,7 +12,7 @@ use std::time::Instant;
 
 use super::grid::{Manifest, Point};
 use super::table::{INTERRUPTED, point_state};
-use crate::signals::{self, INTERRUPT};
+use crate::cli::signals::{self, INTERRUPT};
 
 /// Counts for the progress line.
 struct Progress {

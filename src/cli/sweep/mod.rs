@@ -15,8 +15,9 @@ use std::process::ExitCode;
 
 use sablier_framework::output::{FolderMode, OutputFolder};
 
-use crate::{EXIT_INPUT, EXIT_RUN};
+use crate::cli::{EXIT_INPUT, EXIT_RUN};
 use grid::{MANIFEST, Manifest};
+use sablier_framework::Registry;
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -59,12 +60,12 @@ fn input_error(message: impl std::fmt::Display) -> ExitCode {
 }
 
 /// The `sweep` subcommand.
-pub fn command(args: Args) -> ExitCode {
+pub fn command(registry: &Registry, args: Args) -> ExitCode {
     if let Some(dir) = &args.collect {
         return collect(dir);
     }
     let case = args.case.clone().expect("clap requires it");
-    let manifest = match build_manifest(&case, &args) {
+    let manifest = match build_manifest(registry, &case, &args) {
         Ok(manifest) => manifest,
         Err(e) => return input_error(e),
     };
@@ -108,13 +109,19 @@ pub fn command(args: Args) -> ExitCode {
 }
 
 /// Parses the lists and loads every point.
-fn build_manifest(case: &Path, args: &Args) -> Result<Manifest, String> {
+fn build_manifest(registry: &Registry, case: &Path, args: &Args) -> Result<Manifest, String> {
     let params = args
         .params
         .iter()
         .map(|p| grid::parse_param(p))
         .collect::<Result<Vec<_>, _>>()?;
-    let manifest = grid::plan(case, &args.overrides, params, args.observe.clone())?;
+    let manifest = grid::plan(
+        registry,
+        case,
+        &args.overrides,
+        params,
+        args.observe.clone(),
+    )?;
     if let Some(refused) = manifest
         .points
         .iter()

@@ -2,11 +2,10 @@
 
 use std::process::ExitCode;
 
-use sablier::builtin_registry;
+use sablier_framework::Registry;
 
 /// The `plugins` subcommand.
-pub fn command() -> ExitCode {
-    let registry = builtin_registry();
+pub fn command(registry: &Registry) -> ExitCode {
     let families: [(&str, Vec<(&str, &str)>); 4] = [
         (
             "contact.solver",

@@ -6,7 +6,8 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
-use sablier::load_case;
+use crate::{load_case_with, read_case};
+use sablier_framework::Registry;
 use sablier_framework::checkpoint::text_hash;
 use sablier_framework::config::Override;
 use sablier_framework::run::column_names;
@@ -112,6 +113,7 @@ pub fn combinations(params: &[Param]) -> Vec<Vec<String>> {
 /// Builds the manifest: each point loaded (and dropped) as `sablier run` would load it,
 /// so that a refused value is known before anything runs.
 pub fn plan(
+    registry: &Registry,
     case: &Path,
     overrides: &[String],
     params: Vec<Param>,
@@ -132,7 +134,7 @@ pub fn plan(
             case_hash: String::new(),
             refused: None,
         };
-        match load_case(&manifest.case, &point.overrides(&manifest)) {
+        match load_case_with(registry, &manifest.case, &point.overrides(&manifest)) {
             Ok((source, sim)) => {
                 point.case_hash = format!("{:016x}", text_hash(&source.text));
                 let columns = column_names(&sim);
@@ -156,8 +158,8 @@ pub fn plan(
 
 /// The case text of a point (the case after its overrides), for a plan's case files.
 pub fn point_text(manifest: &Manifest, point: &Point) -> Result<String, String> {
-    load_case(&manifest.case, &point.overrides(manifest))
-        .map(|(source, _)| source.text)
+    read_case(&manifest.case, &point.overrides(manifest))
+        .map(|source| source.text)
         .map_err(|e| e.to_string())
 }
 

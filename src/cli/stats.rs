@@ -9,7 +9,7 @@ use std::process::ExitCode;
 use sablier_framework::output::{FolderMode, OutputFolder};
 use sablier_framework::statistics::{self, Steady, Windows};
 
-use crate::EXIT_INPUT;
+use crate::cli::EXIT_INPUT;
 
 /// Successive windows compared by the steadiness check.
 const WINDOWS: usize = 4;
