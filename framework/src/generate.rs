@@ -6,6 +6,21 @@ use crate::model::GrainSpec;
 use crate::rng::SplitMix64;
 use crate::{InputError, Vec2};
 
+/// The most grains a run holds: about 10 GB of state in 2D. A generator that would
+/// place more (a region or a drum many orders too large for its grains) is refused
+/// before it allocates or loops over them.
+pub const MAX_GRAINS: usize = 100_000_000;
+
+/// How many sites a hexagonal lattice of `spacing` in [lo, hi] visits (an upper bound
+/// of the sites it returns, whatever `inside` keeps): compare with [`MAX_GRAINS`]
+/// before calling [`hex_lattice`].
+pub fn lattice_candidates(lo: Vec2, hi: Vec2, spacing: f64) -> f64 {
+    let row_height = spacing * 3f64.sqrt() / 2.0;
+    let rows = ((hi.y - lo.y) / row_height).max(0.0) + 1.0;
+    let columns = ((hi.x - lo.x) / spacing).max(0.0) + 1.0;
+    rows * columns
+}
+
 /// Sites of a hexagonal lattice of `spacing` in [lo, hi] for which `inside` holds,
 /// row by row from the bottom, at most `limit` of them.
 pub fn hex_lattice(
@@ -88,6 +103,15 @@ pub fn generate(entry: &GenerateEntry, key: &str) -> Result<Vec<GrainSpec>, Inpu
         Packing::Lattice => {
             let spacing = 2.0 * r_bound * (1.0 + entry.gap);
             let margin = Vec2::repeat(r_bound * (1.0 + entry.gap));
+            let candidates = lattice_candidates(min + margin, max - margin, spacing);
+            if candidates.is_nan() || candidates > MAX_GRAINS as f64 {
+                return Err(err(
+                    "max",
+                    format!(
+                        "the region holds about {candidates:.2e} lattice sites, more than the {MAX_GRAINS} grains a run can hold"
+                    ),
+                ));
+            }
             let mut sites = hex_lattice(
                 min + margin,
                 max - margin,
@@ -114,6 +138,12 @@ pub fn generate(entry: &GenerateEntry, key: &str) -> Result<Vec<GrainSpec>, Inpu
             let count = entry
                 .count
                 .ok_or_else(|| err("count", "random packing needs a count".into()))?;
+            if count > MAX_GRAINS {
+                return Err(err(
+                    "count",
+                    format!("{count} grains: a run holds at most {MAX_GRAINS}"),
+                ));
+            }
             random_sites(&mut rng, min, max, r_bound, count).map_err(|placed| {
                 err(
                     "count",

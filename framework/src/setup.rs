@@ -235,6 +235,13 @@ fn assemble(
     }
     let mut materials = Materials::default();
     for (a, b, mu) in &scene.friction {
+        // A scenario's own keys are checked by it; this guards the solvers all the same.
+        if !(*mu >= 0.0 && mu.is_finite()) {
+            return Err(InputError::at(
+                "scenario",
+                format!("μ of the pair \"{a}/{b}\" must be finite and non-negative, got {mu}"),
+            ));
+        }
         materials.set_friction(a, b, *mu);
     }
     for (pair, mu) in &case.friction {

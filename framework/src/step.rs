@@ -84,13 +84,14 @@ pub fn stable_dt(state: &State, dt_max: f64) -> f64 {
     let grain_speed = (0..state.grains.len())
         .filter(|&i| state.grains.inv_mass[i] > 0.0)
         .map(|i| state.grains.velocity[i].norm())
-        .fold(0.0, f64::max);
+        .reduce(f64::max);
     let wall_speed = state
         .walls
         .iter()
         .map(|w| w.geometry_speed())
         .fold(0.0, f64::max);
-    let grain_dt = free_flight_dt(grain_speed, g, reach);
+    // No grain moves: gravity pulls nothing (a fluid-only case steps at dt_max).
+    let grain_dt = grain_speed.map_or(f64::INFINITY, |v| free_flight_dt(v, g, reach));
     let wall_dt = reach / wall_speed;
     // Both are +∞ when nothing moves and nothing pulls (x / 0 = ∞ for x > 0).
     dt_max.min(grain_dt).min(wall_dt)

@@ -9,7 +9,7 @@ use sablier_framework::checkpoint::codec::{Decoder, Encoder};
 use serde::Deserialize;
 
 use sablier_framework::config::plugin_params;
-use sablier_framework::generate::{hex_lattice, jitter};
+use sablier_framework::generate::{MAX_GRAINS, hex_lattice, jitter, lattice_candidates};
 use sablier_framework::model::{CircleSide, GrainSpec, WallMotion, WallShape};
 use sablier_framework::rng::SplitMix64;
 use sablier_framework::{
@@ -128,11 +128,13 @@ pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
         "density",
         format!("must be positive, got {}", p.density),
     )?;
-    check(
-        p.mu_grain >= 0.0 && p.mu_wall >= 0.0,
-        "mu_grain",
-        "friction must be non-negative".into(),
-    )?;
+    for (key, mu) in [("mu_grain", p.mu_grain), ("mu_wall", p.mu_wall)] {
+        check(
+            mu >= 0.0 && mu.is_finite(),
+            key,
+            format!("friction must be finite and non-negative, got {mu}"),
+        )?;
+    }
     check(
         p.corotation_tolerance > 0.0,
         "corotation_tolerance",
@@ -200,13 +202,17 @@ impl Scenario for Drum {
         let spacing = 2.0 * r_bound * (1.0 + p.gap);
         let inner = p.radius - r_bound * (1.0 + p.gap);
         let surface = fill_height(p.fill) * p.radius;
-        let mut sites = hex_lattice(
-            Vec2::repeat(-inner),
-            Vec2::new(inner, surface.min(inner)),
-            spacing,
-            |x| x.norm() <= inner,
-            usize::MAX,
-        );
+        let (lo, hi) = (Vec2::repeat(-inner), Vec2::new(inner, surface.min(inner)));
+        let candidates = lattice_candidates(lo, hi, spacing);
+        if candidates.is_nan() || candidates > MAX_GRAINS as f64 {
+            return Err(InputError::at(
+                "scenario.radius",
+                format!(
+                    "the drum holds about {candidates:.2e} lattice sites of its grains, more than the {MAX_GRAINS} grains a run can hold"
+                ),
+            ));
+        }
+        let mut sites = hex_lattice(lo, hi, spacing, |x| x.norm() <= inner, usize::MAX);
         let mut rng = SplitMix64::new(p.seed);
         jitter(&mut sites, 0.5 * (spacing - 2.0 * r_bound), &mut rng);
         scene
