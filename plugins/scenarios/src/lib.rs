@@ -1,6 +1,7 @@
-//! Built-in scenarios: the inclined plane, the rotating drum, a falling cloud, and a
-//! plain scene.
+//! Built-in scenarios: the inclined plane, the rotating drum, a falling cloud, the
+//! obstacle in a granular channel flow, and a plain scene.
 
+pub mod channel;
 pub mod cloud;
 pub mod drum;
 pub mod inclined_plane;
@@ -24,6 +25,11 @@ pub fn register(registry: &mut Registry) {
         "cloud",
         "a cloud of grains released in a fluid (MigFlow's 2d_drop_mono); fall, width, tail",
         Factory::Scenario(cloud::build),
+    );
+    registry.add(
+        "obstacle-channel",
+        "a granular stream past a fixed disk, recycled (seed section 4, MigFlow's 2d_drag); drag",
+        Factory::Scenario(channel::build),
     );
     registry.add(
         "scene",

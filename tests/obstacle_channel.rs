@@ -1,0 +1,156 @@
+//! The `obstacle-channel` scenario, dry, at a reduced size (a channel 6 cm × 40 cm,
+//! 400 grains of r = 3 mm, a disk of R = 1 cm): recycling conserves the grains, a
+//! reinjected grain overlaps nothing, the buffer zone's reset holds, bad keys exit 2.
+
+mod common;
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use sablier::framework::Vec2;
+use sablier::framework::step::{StepWorkspace, step};
+
+const SMALL: &str = r#"[case]
+name = "obstacle-channel-small"
+end_time = 2.0
+dt_max = 5e-3
+output_every = 0.05
+vtk = false
+
+[contact]
+solver = "nscd"
+
+[scenario]
+kind = "obstacle-channel"
+width = 0.06
+height = 0.4
+obstacle_radius = 0.01
+count = 400
+recycle_below = -0.16
+hold_below = -0.145
+buffer_min = 0.11
+inject_min = 0.14
+inject_max = 0.185
+"#;
+
+const SPEED: f64 = 0.05;
+const RECYCLE_BELOW: f64 = -0.16;
+const BUFFER: (f64, f64) = (0.11, 0.14);
+
+fn small_case(label: &str) -> PathBuf {
+    let dir = common::scratch(label);
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("small.toml");
+    std::fs::write(&path, SMALL).unwrap();
+    path
+}
+
+/// Over 2 s (about 1.5 passes of the stream through the flow zone), grains are recycled
+/// and none is lost: every row counts 400 grains, in the channel or waiting.
+#[test]
+fn recycling_conserves_the_grains() {
+    let case = small_case("channel_conserves");
+    let (summary, series, _) = common::run(&case, &[], "channel_conserves_out");
+    assert_eq!(summary.grains_lost, 0);
+    let (grains, lost) = (series.numbers("grains"), series.numbers("grains_lost"));
+    let (inside, parked) = (
+        series.numbers("channel.in_channel"),
+        series.numbers("channel.parked"),
+    );
+    for k in 0..grains.len() {
+        assert_eq!((grains[k], lost[k]), (400.0, 0.0), "row {k}");
+        assert_eq!(inside[k] + parked[k], 400.0, "row {k}");
+    }
+    let recycled: f64 = series.numbers("channel.recycled").iter().sum();
+    assert!(recycled >= 20.0, "only {recycled} grains recycled");
+    let drag = series.numbers("channel.drag");
+    assert!(
+        drag[1..].iter().all(|d| *d > 0.0),
+        "drag along the stream: {drag:?}"
+    );
+}
+
+/// With one draw per grain and a reinjection zone one grain tall, some grains find no
+/// room and wait beside the channel; they come back, and none is lost.
+#[test]
+fn grains_without_room_wait_and_come_back() {
+    let case = small_case("channel_parks");
+    let sets = [
+        "scenario.inject_attempts=1",
+        "scenario.inject_max=0.15",
+        "case.end_time=1.5",
+    ];
+    let (summary, series, _) = common::run(&case, &sets, "channel_parks_out");
+    assert_eq!(summary.grains_lost, 0);
+    let (inside, parked) = (
+        series.numbers("channel.in_channel"),
+        series.numbers("channel.parked"),
+    );
+    assert!(parked.iter().any(|p| *p > 0.0), "no grain waited");
+    for k in 0..inside.len() {
+        assert_eq!(inside[k] + parked[k], 400.0, "row {k}");
+    }
+    assert!(series.numbers("max_penetration").iter().all(|p| *p < 3e-6));
+}
+
+/// Every step: the scenario's action leaves each grain of the buffer zone at exactly
+/// (0, −v_e) without spin, and each grain it moved from below `recycle_below` overlaps
+/// no other grain (|x_i − x_j| ≥ r_i + r_j) and lies in the reinjection zone, moving
+/// down faster than v_e.
+#[test]
+fn reinjected_grains_overlap_nothing_and_the_buffer_resets() {
+    let case = small_case("channel_steps");
+    let (_, mut sim) = sablier::load_case(&case, &[]).unwrap();
+    let mut ws = StepWorkspace::default();
+    let (mut reinjected, mut buffered) = (0, 0);
+    for _ in 0..600 {
+        let below: Vec<usize> = (0..sim.state.grains.len())
+            .filter(|&i| sim.state.grains.position[i].y < RECYCLE_BELOW)
+            .collect();
+        sim.scenario.act(&mut sim.state, 5e-3);
+        let g = &sim.state.grains;
+        for &i in &below {
+            let x = g.position[i];
+            assert!((0.14..=0.185).contains(&x.y), "grain {i} re-entered at {x}");
+            assert!(-g.velocity[i].y > SPEED && g.velocity[i].x == 0.0);
+            for j in (0..g.len()).filter(|&j| j != i) {
+                let gap = (g.position[j] - x).norm() - g.radius[i] - g.radius[j];
+                assert!(gap >= 0.0, "grain {i} re-entered {gap:e} m into grain {j}");
+            }
+            reinjected += 1;
+        }
+        for i in (0..g.len()).filter(|&i| (BUFFER.0..BUFFER.1).contains(&g.position[i].y)) {
+            assert_eq!(g.velocity[i], Vec2::new(0.0, -SPEED), "grain {i}");
+            assert_eq!(g.omega[i], 0.0);
+            buffered += 1;
+        }
+        step(&mut sim, &mut ws, 1.0).unwrap();
+    }
+    assert!(reinjected >= 10, "{reinjected} grains reinjected");
+    assert!(buffered >= 600, "{buffered} buffer resets seen");
+}
+
+/// A bad value or an unknown key stops `sablier run` with exit code 2, naming the key.
+#[test]
+fn bad_keys_exit_2_naming_the_key() {
+    let case = small_case("channel_bad");
+    for (set, key) in [
+        ("scenario.speed=-0.05", "scenario.speed"),
+        ("scenario.inject_speed=0.01", "scenario.inject_speed"),
+        ("scenario.count=5000", "scenario.count"),
+        ("scenario.inject_min=0.1", "scenario.inject_min"),
+        ("scenario.obstacle_radius=0.03", "scenario.width"),
+        ("scenario.sped=1.0", "sped"),
+    ] {
+        let out = case.with_file_name(format!("out-{key}"));
+        let output = Command::new(env!("CARGO_BIN_EXE_sablier"))
+            .args(["run", case.to_str().unwrap(), "--set", set, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&output.stderr);
+        assert_eq!(output.status.code(), Some(2), "{set}: {stderr}");
+        assert!(stderr.contains(key), "{set}: {stderr}");
+        assert!(!out.exists(), "{set}: output folder written");
+    }
+}
