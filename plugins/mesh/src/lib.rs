@@ -6,7 +6,8 @@
 //!
 //! Meshes come from the built-in generators — [`Rectangle`] (structured, optionally
 //! graded), [`Channel`] (a channel with a circular obstacle, graded toward it) and
-//! [`Disk`], the last two by spade's constrained Delaunay refinement — or from gmsh MSH
+//! [`Disk`], the last two by spade's constrained Delaunay refinement, the channel's mesh
+//! also with a rectangle's tags ([`holed`], `kind = "rectangle-with-hole"`) — or from gmsh MSH
 //! 4.1 files ([`gmsh::read`]). [`spec::mesh_from_table`] builds one from the case file's
 //! `[fluid.mesh]` table.
 
@@ -15,6 +16,7 @@ mod check;
 pub mod disk;
 pub mod gmsh;
 pub mod graded;
+pub mod holed;
 pub mod quadtree;
 pub mod rectangle;
 mod refine;

@@ -2,7 +2,7 @@
 //!
 //! ```toml
 //! [fluid.mesh]
-//! kind = "channel"      # or "rectangle", "disk", "gmsh"
+//! kind = "channel"      # or "rectangle", "rectangle-with-hole", "disk", "gmsh"
 //! size = 0.01           # the keys of the kind; the others are refused
 //! ```
 
@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use sablier_framework::{InputError, Vec2, config::plugin_params};
 use serde::Deserialize;
 
+use crate::holed::HoledSpec;
 use crate::{Channel, Disk, GenerateError, Mesh, Rectangle, gmsh};
 
 /// A mesh as the case file gives it.
@@ -19,6 +20,8 @@ use crate::{Channel, Disk, GenerateError, Mesh, Rectangle, gmsh};
 pub enum MeshSpec {
     Rectangle(RectangleSpec),
     Channel(ChannelSpec),
+    #[serde(rename = "rectangle-with-hole")]
+    RectangleWithHole(HoledSpec),
     Disk(DiskSpec),
     Gmsh(GmshSpec),
 }
@@ -92,7 +95,13 @@ pub struct GmshSpec {
 }
 
 /// The kinds, as `kind` names them.
-pub const MESH_KINDS: [&str; 4] = ["rectangle", "channel", "disk", "gmsh"];
+pub const MESH_KINDS: [&str; 5] = [
+    "rectangle",
+    "channel",
+    "rectangle-with-hole",
+    "disk",
+    "gmsh",
+];
 
 /// Parses the mesh table `section` (e.g. `fluid.mesh`) and builds the mesh. A gmsh `file`
 /// is relative to `case_dir`. Errors name the key at fault.
@@ -128,6 +137,7 @@ pub fn spec_from_table(table: &toml::Table, section: &str) -> Result<MeshSpec, I
     Ok(match kind {
         "rectangle" => MeshSpec::Rectangle(plugin_params(section, &rest)?),
         "channel" => MeshSpec::Channel(plugin_params(section, &rest)?),
+        "rectangle-with-hole" => MeshSpec::RectangleWithHole(plugin_params(section, &rest)?),
         "disk" => MeshSpec::Disk(plugin_params(section, &rest)?),
         "gmsh" => MeshSpec::Gmsh(plugin_params(section, &rest)?),
         other => {
@@ -159,6 +169,7 @@ pub fn build(spec: &MeshSpec, section: &str, case_dir: &Path) -> Result<Mesh, In
             growth: c.growth,
         }
         .mesh(),
+        MeshSpec::RectangleWithHole(h) => h.mesh(),
         MeshSpec::Disk(d) => Disk {
             centre: Vec2::from(d.centre),
             radius: d.radius,
