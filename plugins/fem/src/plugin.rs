@@ -44,6 +44,7 @@ pub struct FemFluid {
 pub fn build(setup: FluidSetup<'_>) -> Result<Box<dyn FluidSolver>, InputError> {
     let params: FemParams = plugin_params(SECTION, setup.params)?;
     let mut fluid = FemFluid::from_parsed(&params, setup.state.gravity, setup.case_dir)?;
+    sablier_mesh::holed::check_hole_walls(&params.mesh, "fluid.mesh", setup.state)?;
     if !setup.state.grains.is_empty() {
         let drag = setup.drag.ok_or_else(|| {
             InputError::at(
