@@ -33,16 +33,65 @@ inject_min = 0.14
 inject_max = 0.185
 "#;
 
+/// The fluid on the flow zone only (between hold_below and buffer_min), MigFlow's
+/// conditions: sides and bottom at the stream velocity (superficial), top open at p = 0.
+const FLUID: &str = r#"
+[fluid]
+solver = "fem"
+density = 1000.0
+viscosity = 1e-3
+outside = "dry"
+solid_volume_factor = 0.7
+
+[fluid.mesh]
+kind = "rectangle-with-hole"
+min = [-0.03, -0.145]
+max = [0.03, 0.11]
+radius = 0.01
+size = 0.01
+obstacle_size = 0.002
+
+[fluid.boundaries]
+left = { kind = "velocity", value = [0.0, -0.05] }
+right = { kind = "velocity", value = [0.0, -0.05] }
+bottom = { kind = "velocity", value = [0.0, -0.05] }
+top = { kind = "pressure", value = 0.0 }
+obstacle = { kind = "wall" }
+
+[drag]
+law = "migflow"
+"#;
+
 const SPEED: f64 = 0.05;
 const RECYCLE_BELOW: f64 = -0.16;
 const BUFFER: (f64, f64) = (0.11, 0.14);
 
 fn small_case(label: &str) -> PathBuf {
+    write_case(label, SMALL.to_string())
+}
+
+fn wet_case(label: &str) -> PathBuf {
+    let text = SMALL.replace("dt_max = 5e-3\n", "dt_max = 5e-3\nfluid_dt = 5e-3\n");
+    write_case(label, text + FLUID)
+}
+
+fn write_case(label: &str, text: String) -> PathBuf {
     let dir = common::scratch(label);
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("small.toml");
-    std::fs::write(&path, SMALL).unwrap();
+    std::fs::write(&path, text).unwrap();
     path
+}
+
+/// `sablier run CASE --set SET --out OUT`: exit code and stderr.
+fn run_cli(case: &std::path::Path, set: &str, out: &std::path::Path) -> (Option<i32>, String) {
+    let output = Command::new(env!("CARGO_BIN_EXE_sablier"))
+        .args(["run", case.to_str().unwrap(), "--set", set, "--out"])
+        .arg(out)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr).into_owned();
+    (output.status.code(), stderr)
 }
 
 /// Over 2 s (about 1.5 passes of the stream through the flow zone), grains are recycled
@@ -143,14 +192,47 @@ fn bad_keys_exit_2_naming_the_key() {
         ("scenario.sped=1.0", "sped"),
     ] {
         let out = case.with_file_name(format!("out-{key}"));
-        let output = Command::new(env!("CARGO_BIN_EXE_sablier"))
-            .args(["run", case.to_str().unwrap(), "--set", set, "--out"])
-            .arg(&out)
-            .output()
-            .unwrap();
-        let stderr = String::from_utf8_lossy(&output.stderr);
-        assert_eq!(output.status.code(), Some(2), "{set}: {stderr}");
+        let (code, stderr) = run_cli(&case, set, &out);
+        assert_eq!(code, Some(2), "{set}: {stderr}");
         assert!(stderr.contains(key), "{set}: {stderr}");
         assert!(!out.exists(), "{set}: output folder written");
+    }
+}
+
+/// The immersed variant: the fluid on the flow zone, the grains outside it dry. Over
+/// 0.5 s the grains are conserved, the fluid's force on the hole is written beside the
+/// contact force, and the grains outside the mesh are counted dry.
+#[test]
+fn the_immersed_channel_keeps_its_grains_and_writes_the_fluid_force() {
+    let case = wet_case("channel_wet");
+    let (summary, series, _) = common::run(&case, &["case.end_time=0.5"], "channel_wet_out");
+    assert_eq!(summary.grains_lost, 0);
+    assert!(series.numbers("grains").iter().all(|n| *n == 400.0));
+    let fluid = series.numbers("fluid.obstacle.fy");
+    assert!(
+        fluid[1..].iter().all(|f| f.is_finite() && *f != 0.0),
+        "{fluid:?}"
+    );
+    let dry = series.numbers("fluid.dry_grains");
+    assert!(dry[1..].iter().all(|d| *d > 0.0 && *d < 400.0), "{dry:?}");
+}
+
+/// The obstacle the grains meet and the hole the fluid sees must be one circle: a
+/// mesh's radius or centre off the scenario's, or an obstacle off the mesh's, exits 2
+/// naming the mesh's key; nothing is written.
+#[test]
+fn the_hole_and_the_obstacle_wall_must_be_one_circle() {
+    let case = wet_case("channel_hole");
+    for set in [
+        "fluid.mesh.radius=0.0105",
+        "fluid.mesh.centre=[0.001, 0.0]",
+        "scenario.obstacle_radius=0.011",
+    ] {
+        let out = case.with_file_name("out");
+        let (code, stderr) = run_cli(&case, set, &out);
+        assert_eq!(code, Some(2), "{set}: {stderr}");
+        assert!(stderr.contains("fluid.mesh.radius"), "{set}: {stderr}");
+        assert!(stderr.contains("same circle"), "{set}: {stderr}");
+        assert!(!out.exists());
     }
 }
