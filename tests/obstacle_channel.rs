@@ -236,3 +236,21 @@ fn the_hole_and_the_obstacle_wall_must_be_one_circle() {
         assert!(!out.exists());
     }
 }
+
+/// The shipped cases load (the full immersed one builds its mesh and checks its hole
+/// against the obstacle wall); the dry one runs 0.2 s with its grains.
+#[test]
+fn the_shipped_cases_load_and_the_dry_one_runs() {
+    let (_, sim) = sablier::load_case(&common::case("obstacle_channel.toml"), &[]).unwrap();
+    assert_eq!(sim.state.grains.len(), 9000);
+    assert!(sim.fluid.is_some());
+    let dry = common::case("obstacle_channel_dry.toml");
+    let (summary, series, _) = common::run(&dry, &["case.end_time=0.2"], "channel_dry_case");
+    assert_eq!(summary.grains_lost, 0);
+    assert!(
+        series
+            .numbers("channel.in_channel")
+            .iter()
+            .all(|n| *n == 400.0)
+    );
+}
