@@ -254,3 +254,45 @@ fn the_shipped_cases_load_and_the_dry_one_runs() {
             .all(|n| *n == 400.0)
     );
 }
+
+/// A run stopped at 0.3 s (checkpoints every 0.2 s) and resumed to 0.6 s writes the same `series.csv` bits
+/// and ends in the same state as one run to 0.6 s: held and parked grains are found from
+/// their positions, and the reinjection draws are seeded by the step (NSCD's warm start
+/// and polish, kept in no checkpoint, are off as in tests/resume.rs).
+#[test]
+fn a_resumed_channel_run_equals_the_uninterrupted_one() {
+    let case = small_case("channel_resume");
+    let sablier = |mode: &str, out: &std::path::Path, end: &str| {
+        let output = Command::new(env!("CARGO_BIN_EXE_sablier"))
+            .args(["run", case.to_str().unwrap(), "-q", mode])
+            .arg(out)
+            .args(["--set", "case.checkpoint_every=0.2", "--set"])
+            .arg(format!("case.end_time={end}"))
+            .args(["--set", "contact.nscd.warm_start=false"])
+            .args(["--set", "contact.nscd.polish=\"off\""])
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success(),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+    };
+    let (whole, parts) = (case.with_file_name("whole"), case.with_file_name("parts"));
+    sablier("--out", &whole, "0.6");
+    sablier("--out", &parts, "0.3");
+    sablier("--resume", &parts, "0.6");
+    let read = |dir: &std::path::Path, name: &str| std::fs::read(dir.join(name)).unwrap();
+    assert!(read(&whole, "series.csv") == read(&parts, "series.csv"));
+    let hash = |dir: &std::path::Path| {
+        let text = String::from_utf8(read(dir, "summary.json")).unwrap();
+        let at = text.find("\"state_hash\"").unwrap();
+        text[at..at + 60].to_owned()
+    };
+    assert_eq!(hash(&whole), hash(&parts));
+    let recycled: f64 = common::Series::read(&whole.join("series.csv"))
+        .numbers("channel.recycled")
+        .iter()
+        .sum();
+    assert!(recycled > 0.0, "no recycling before the end");
+}
