@@ -242,7 +242,7 @@ fn the_hole_and_the_obstacle_wall_must_be_one_circle() {
 #[test]
 fn the_shipped_cases_load_and_the_dry_one_runs() {
     let (_, sim) = sablier::load_case(&common::case("obstacle_channel.toml"), &[]).unwrap();
-    assert_eq!(sim.state.grains.len(), 9000);
+    assert_eq!(sim.state.grains.len(), 9500);
     assert!(sim.fluid.is_some());
     let dry = common::case("obstacle_channel_dry.toml");
     let (summary, series, _) = common::run(&dry, &["case.end_time=0.2"], "channel_dry_case");
@@ -251,7 +251,7 @@ fn the_shipped_cases_load_and_the_dry_one_runs() {
         series
             .numbers("channel.in_channel")
             .iter()
-            .all(|n| *n == 400.0)
+            .all(|n| *n == 470.0)
     );
 }
 

@@ -21,7 +21,10 @@ pub struct ChannelParams {
     pub grain_radius: f64,
     /// Grain density (kg/m³). Default 2500.
     pub density: f64,
-    /// Number of grains N, conserved by the recycling. Default 9000 (MigFlow's `2d_drag` holds about 9,500 once its first step removes the grains below −0.55 m; 9000 leave its reinjection zone partly empty).
+    /// Number of grains N, conserved by the recycling. Default 9500 (the lattice holds
+    /// 9586; MigFlow's `2d_drag` holds about 9,500 once its first step removes the grains
+    /// below −0.55 m). Too few, and the dense column no longer reaches the buffer: the
+    /// grains fall freely in between and the stream above the obstacle thins.
     pub count: usize,
     /// Stream speed v_e (m/s, downward). Default 0.05.
     pub speed: f64,
@@ -66,7 +69,7 @@ impl Default for ChannelParams {
             obstacle_radius: 0.025,
             grain_radius: 3e-3,
             density: 2500.0,
-            count: 9000,
+            count: 9500,
             speed: 0.05,
             inject_speed: None,
             mu_grain: 0.2,

@@ -34,7 +34,7 @@ fn the_default_zones_are_migflows() {
 fn the_initial_lattice_holds_count_grains_apart() {
     let c = params("").unwrap();
     let sites = initial_sites(&c.params, &c.zones).unwrap();
-    assert_eq!(sites.len(), 9000);
+    assert_eq!(sites.len(), 9500);
     let r = c.params.grain_radius;
     for (i, a) in sites.iter().enumerate() {
         assert!(a.norm() >= c.params.obstacle_radius + r);
