@@ -7,8 +7,6 @@
 //! same input.
 
 use faer::sparse::SparseColMatRef;
-use faer::sparse::linalg::matmul::sparse_dense_matmul;
-use faer::{Accum, MatMut, MatRef, Par};
 
 /// How a solve ended.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -180,17 +178,17 @@ impl Gmres {
     }
 }
 
-/// y = A x (faer's sequential product: the same order of operations every call).
+/// y = A x, column by column, each column's entries in storage order: the order of
+/// operations of faer's `sparse_dense_matmul` (so the same bits), without its
+/// per-entry indexing overhead.
 fn multiply(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
-    let n = x.len();
-    sparse_dense_matmul(
-        MatMut::from_column_major_slice_mut(y, a.nrows(), 1),
-        Accum::Replace,
-        a,
-        MatRef::from_column_major_slice(x, n, 1),
-        1.0,
-        Par::Seq,
-    );
+    assert!(a.ncols() == x.len() && a.nrows() == y.len());
+    y.fill(0.0);
+    for (j, &xj) in x.iter().enumerate() {
+        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
+            y[i] += v * xj;
+        }
+    }
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
