@@ -7,7 +7,7 @@ use faer::Par;
 use faer::sparse::SparseColMatRef;
 
 use crate::krylov::Gmres;
-use crate::lu::{FactorPrecision, SparseLu};
+use crate::lu::{ColumnOrdering, FactorPrecision, SparseLu};
 
 /// How the Newton corrections are solved for.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -17,11 +17,18 @@ pub struct LinearSettings {
     pub jacobian_reuse: bool,
     /// GMRES stops at ‖J δ + r‖ ≤ this × ‖r‖. Default 1e-10.
     pub krylov_tolerance: f64,
+    /// The same for the first Newton correction of each step, whose error the next
+    /// Newton iteration removes (the forcing term of an inexact Newton method,
+    /// Eisenstat & Walker 1996, SIAM J. Sci. Comput. 17, 16): every later correction,
+    /// the last among them, is solved to `krylov_tolerance`. Default 1e-10.
+    pub first_krylov_tolerance: f64,
     /// GMRES iterations (preconditioner solves) before the LU is refreshed. Default 10.
     pub max_krylov_iterations: usize,
     /// Precision of the LU factors; `Single` always solves by GMRES, and falls back on
     /// f64 factors where GMRES on fresh f32 ones fails. Default `Single`.
     pub factor_precision: FactorPrecision,
+    /// Fill-reducing column ordering of the LU. Default `NodeColamd`.
+    pub column_ordering: ColumnOrdering,
 }
 
 impl Default for LinearSettings {
@@ -29,8 +36,10 @@ impl Default for LinearSettings {
         LinearSettings {
             jacobian_reuse: true,
             krylov_tolerance: 1e-10,
+            first_krylov_tolerance: 1e-10,
             max_krylov_iterations: 10,
             factor_precision: FactorPrecision::Single,
+            column_ordering: ColumnOrdering::default(),
         }
     }
 }
@@ -56,8 +65,7 @@ pub struct LinearSolver {
 }
 
 impl LinearSolver {
-    pub fn new(lu: SparseLu, n: usize) -> Self {
-        let settings = LinearSettings::default();
+    pub fn new(lu: SparseLu, n: usize, settings: LinearSettings) -> Self {
         LinearSolver {
             gmres: Gmres::new(n, settings.max_krylov_iterations),
             settings,
@@ -68,12 +76,13 @@ impl LinearSolver {
 
     /// δ = −J⁻¹ r: GMRES on the LU held if reuse is on, else (or if GMRES fails) a
     /// new LU of J, then a direct solve (f64 factors) or GMRES on it (f32 factors,
-    /// with an f64 LU as the last resort).
+    /// with an f64 LU as the last resort). GMRES stops at ‖J δ + r‖ ≤ `tolerance` ‖r‖.
     pub fn solve(
         &mut self,
         jacobian: SparseColMatRef<'_, usize, f64>,
         residual: &[f64],
         delta: &mut [f64],
+        tolerance: f64,
         par: Par,
     ) -> Result<LinearOutcome, String> {
         let mut outcome = LinearOutcome::default();
@@ -85,13 +94,13 @@ impl LinearSolver {
         }
         if self.settings.jacobian_reuse
             && self.lu.factorised().is_some()
-            && self.krylov(jacobian, delta, par, &mut outcome)
+            && self.krylov(jacobian, delta, tolerance, par, &mut outcome)
         {
             return Ok(outcome);
         }
         self.factorise(jacobian, self.settings.factor_precision, par, &mut outcome)?;
         if self.settings.factor_precision == FactorPrecision::Single {
-            if self.krylov(jacobian, delta, par, &mut outcome) {
+            if self.krylov(jacobian, delta, tolerance, par, &mut outcome) {
                 return Ok(outcome);
             }
             self.factorise(jacobian, FactorPrecision::Double, par, &mut outcome)?;
@@ -109,6 +118,7 @@ impl LinearSolver {
         &mut self,
         jacobian: SparseColMatRef<'_, usize, f64>,
         delta: &mut [f64],
+        tolerance: f64,
         par: Par,
         outcome: &mut LinearOutcome,
     ) -> bool {
@@ -119,7 +129,7 @@ impl LinearSolver {
             |x| lu.solve_in_place(x, par),
             &self.rhs,
             delta,
-            self.settings.krylov_tolerance,
+            tolerance,
         );
         outcome.solve_time += clock.elapsed().as_secs_f64();
         outcome.krylov_iterations += krylov.iterations;

@@ -26,9 +26,13 @@ use crate::ordering::nested_dissection;
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum ColumnOrdering {
     /// COLAMD on A (faer's own choice: minimum degree on AᵀA, whose Cholesky factor
-    /// bounds the LU factors under any row pivoting). Default.
-    #[default]
+    /// bounds the LU factors under any row pivoting).
     Colamd,
+    /// COLAMD on the node graph (the pattern's 3 × 3 blocks), each node's three unknowns
+    /// kept together and then postordered: a ninth of the graph to order, and supernodes
+    /// that are whole nodes. Default.
+    #[default]
+    NodeColamd,
     /// AMD on A + Aᵀ.
     Amd,
     /// Nested dissection of the node graph by coordinate bisection, separators of two
@@ -309,19 +313,55 @@ fn order(
             )
             .map_err(fail)?;
         }
+        ColumnOrdering::NodeColamd => expand_nodes(&node_colamd(a)?, &mut fwd, &mut inv),
         ColumnOrdering::NestedDissection => {
-            let nodes = nested_dissection(a, coordinates);
-            for (k, &node) in nodes.iter().enumerate() {
-                for c in 0..3 {
-                    fwd[3 * k + c] = 3 * node + c;
-                }
-            }
-            for (k, &j) in fwd.iter().enumerate() {
-                inv[j] = k;
-            }
+            expand_nodes(&nested_dissection(a, coordinates), &mut fwd, &mut inv)
         }
     }
     Ok((fwd, inv))
+}
+
+/// Node n's columns 3 n .. 3 n + 2 in the order of `nodes`, and the inverse.
+fn expand_nodes(nodes: &[usize], fwd: &mut [usize], inv: &mut [usize]) {
+    for (k, &node) in nodes.iter().enumerate() {
+        for c in 0..3 {
+            fwd[3 * k + c] = 3 * node + c;
+        }
+    }
+    for (k, &j) in fwd.iter().enumerate() {
+        inv[j] = k;
+    }
+}
+
+/// COLAMD's order of the node graph: column b holds the nodes of the rows of column 3 b
+/// (`crate::pattern`: every node's columns hold whole 3 × 3 blocks).
+fn node_colamd(a: SymbolicSparseColMatRef<'_, usize>) -> Result<Vec<usize>, String> {
+    let nodes = a.ncols() / 3;
+    let mut col_ptr = Vec::with_capacity(nodes + 1);
+    let mut row_idx = Vec::with_capacity(a.row_idx().len() / 9);
+    col_ptr.push(0);
+    for b in 0..nodes {
+        row_idx.extend(
+            a.row_idx_of_col_raw(3 * b)
+                .iter()
+                .step_by(3)
+                .map(|&i| i / 3),
+        );
+        col_ptr.push(row_idx.len());
+    }
+    let graph = SymbolicSparseColMatRef::new_checked(nodes, nodes, &col_ptr, None, &row_idx);
+    let (mut fwd, mut inv) = (vec![0usize; nodes], vec![0usize; nodes]);
+    let mut mem = MemBuffer::try_new(colamd::order_scratch::<usize>(nodes, nodes, row_idx.len()))
+        .map_err(|e| format!("COLAMD workspace: {e}"))?;
+    colamd::order(
+        &mut fwd,
+        &mut inv,
+        graph,
+        Default::default(),
+        MemStack::new(&mut mem),
+    )
+    .map_err(|e| format!("NodeColamd ordering failed: {e:?}"))?;
+    Ok(fwd)
 }
 
 /// The permutation followed by a postorder of its column elimination tree, so that

@@ -36,6 +36,11 @@ pub struct FemParams {
     /// GMRES stops when ‖J δ + r‖ ≤ this × ‖r‖, in (0, 1). Default 1e-10.
     #[serde(default = "default_krylov_tolerance")]
     pub krylov_tolerance: f64,
+    /// The same for the first Newton correction of each step (the next iteration
+    /// corrects its error; with `newton_iterations = 1`, `krylov_tolerance` holds), in
+    /// (0, 1). Default 1e-10.
+    #[serde(default = "default_krylov_tolerance")]
+    pub first_krylov_tolerance: f64,
     /// GMRES iterations before the LU is refreshed, 1 to 1000. Default 10.
     #[serde(default = "default_max_krylov_iterations")]
     pub max_krylov_iterations: usize,
@@ -43,6 +48,11 @@ pub struct FemParams {
     /// or `"double"`. Default `"single"`.
     #[serde(default = "default_lu_precision")]
     pub lu_precision: String,
+    /// The LU's fill-reducing column ordering: `"node-colamd"` (COLAMD on the node
+    /// graph), `"colamd"` (on the scalar matrix) or `"nested-dissection"`. Default
+    /// `"node-colamd"`.
+    #[serde(default = "default_lu_ordering")]
+    pub lu_ordering: String,
     /// A fixed porosity field (this fluid side of the coupling).
     #[serde(default)]
     pub porosity: PorositySpec,
@@ -145,6 +155,10 @@ fn default_max_krylov_iterations() -> usize {
 
 fn default_lu_precision() -> String {
     "single".into()
+}
+
+fn default_lu_ordering() -> String {
+    "node-colamd".into()
 }
 
 /// A boundary condition.

@@ -13,7 +13,7 @@ use crate::boundary::resolve;
 use crate::coupling::{CouplingSettings, GRAIN_OBSERVABLES, GrainCoupling, Outside, StepGrains};
 use crate::follow::{MeshFollower, locate_probe};
 use crate::linear::LinearSettings;
-use crate::lu::FactorPrecision;
+use crate::lu::{ColumnOrdering, FactorPrecision};
 use crate::observe::{Probe, observable_names, observe};
 use crate::params::{FemParams, PorositySpec};
 use crate::projection::ProjectionMode;
@@ -233,9 +233,8 @@ impl FemFluid {
             error_estimate: params.newton_error_estimate,
         };
         let linear = linear_settings(params)?;
-        let mut solver = FemSolver::new(mesh, conditions, constants, newton, fields)
+        let solver = FemSolver::with_linear(mesh, conditions, constants, newton, fields, linear)
             .map_err(|m| InputError::at("fluid.mesh", m))?;
-        solver.linear.settings = linear;
         let probes = params
             .probes
             .iter()
@@ -274,12 +273,16 @@ fn add_step_times(r: &StepReport, t: &mut FluidTimes) {
 }
 
 fn linear_settings(params: &FemParams) -> Result<LinearSettings, InputError> {
-    let tolerance = params.krylov_tolerance;
-    if !(tolerance > 0.0 && tolerance < 1.0) {
-        return Err(InputError::at(
-            "fluid.krylov_tolerance",
-            format!("must be in (0, 1), got {tolerance}"),
-        ));
+    for (tolerance, key) in [
+        (params.krylov_tolerance, "krylov_tolerance"),
+        (params.first_krylov_tolerance, "first_krylov_tolerance"),
+    ] {
+        if !(tolerance > 0.0 && tolerance < 1.0) {
+            return Err(InputError::at(
+                format!("fluid.{key}"),
+                format!("must be in (0, 1), got {tolerance}"),
+            ));
+        }
     }
     let cap = params.max_krylov_iterations;
     if !(1..=1000).contains(&cap) {
@@ -298,11 +301,26 @@ fn linear_settings(params: &FemParams) -> Result<LinearSettings, InputError> {
             ));
         }
     };
+    let column_ordering = match params.lu_ordering.as_str() {
+        "node-colamd" => ColumnOrdering::NodeColamd,
+        "colamd" => ColumnOrdering::Colamd,
+        "nested-dissection" => ColumnOrdering::NestedDissection,
+        other => {
+            return Err(InputError::at(
+                "fluid.lu_ordering",
+                format!(
+                    "must be \"node-colamd\", \"colamd\" or \"nested-dissection\", got {other:?}"
+                ),
+            ));
+        }
+    };
     Ok(LinearSettings {
         jacobian_reuse: params.jacobian_reuse,
-        krylov_tolerance: tolerance,
+        krylov_tolerance: params.krylov_tolerance,
+        first_krylov_tolerance: params.first_krylov_tolerance,
         max_krylov_iterations: cap,
         factor_precision,
+        column_ordering,
     })
 }
 

@@ -15,7 +15,7 @@ use crate::boundary::Conditions;
 use crate::coupling::ElementCoupling;
 use crate::element::P1Triangle;
 use crate::kernel::StepConstants;
-use crate::linear::LinearSolver;
+use crate::linear::{LinearSettings, LinearSolver};
 use crate::lu::{ColumnOrdering, SparseLu};
 use crate::pattern::Pattern;
 
@@ -125,13 +125,27 @@ pub struct FemSolver {
 }
 
 impl FemSolver {
-    /// A fluid at rest (or at `fields`' values) on `mesh`.
+    /// A fluid at rest (or at `fields`' values) on `mesh`, with the default linear
+    /// settings.
     pub fn new(
         mesh: Mesh,
         conditions: Conditions,
         constants: FluidConstants,
         newton: NewtonSettings,
         fields: Fields,
+    ) -> Result<Self, String> {
+        let linear = LinearSettings::default();
+        Self::with_linear(mesh, conditions, constants, newton, fields, linear)
+    }
+
+    /// As `new`, the LU's symbolic analysis done once, under `linear.column_ordering`.
+    pub fn with_linear(
+        mesh: Mesh,
+        conditions: Conditions,
+        constants: FluidConstants,
+        newton: NewtonSettings,
+        fields: Fields,
+        linear: LinearSettings,
     ) -> Result<Self, String> {
         let triangles: Vec<P1Triangle> = mesh
             .triangles()
@@ -143,11 +157,11 @@ impl FemSolver {
         let clock = Instant::now();
         let lu = SparseLu::new(
             pattern.symbolic.as_ref(),
-            ColumnOrdering::default(),
+            linear.column_ordering,
             &coordinates,
         )?;
         let symbolic_time = clock.elapsed().as_secs_f64();
-        let linear = LinearSolver::new(lu, 3 * mesh.nodes().len());
+        let linear = LinearSolver::new(lu, 3 * mesh.nodes().len(), linear);
         let matrix = SparseColMat::new(
             pattern.symbolic.clone(),
             vec![0.0; pattern.symbolic.row_idx().len()],
@@ -237,12 +251,18 @@ impl FemSolver {
             let refresh = iteration == 1 || report.correction > STABILISATION_HELD_BELOW;
             self.assemble_at(constants, refresh, grains);
             report.assembly_time += clock.elapsed().as_secs_f64();
+            let settings = &self.linear.settings;
+            let tolerance = match iteration {
+                1 if self.newton.max_iterations > 1 => settings.first_krylov_tolerance,
+                _ => settings.krylov_tolerance,
+            };
             let linear = self
                 .linear
                 .solve(
                     self.matrix.as_ref(),
                     &self.system.residual,
                     &mut self.correction,
+                    tolerance,
                     self.lu_threads.par(),
                 )
                 .map_err(stage)?;
@@ -310,6 +330,7 @@ impl FemSolver {
     pub fn set_column_ordering(&mut self, ordering: ColumnOrdering) -> Result<(), String> {
         let coordinates = node_coordinates(&self.mesh);
         self.linear.lu = SparseLu::new(self.pattern.symbolic.as_ref(), ordering, &coordinates)?;
+        self.linear.settings.column_ordering = ordering;
         Ok(())
     }
 

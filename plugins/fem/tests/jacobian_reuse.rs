@@ -130,15 +130,50 @@ fn reuse_gives_the_direct_solution_and_refreshes_a_stale_lu() {
     );
 }
 
+/// Each column ordering's direct solves give the same fields to round-off; a wrong
+/// permutation or a lost node block would not.
+#[test]
+fn every_column_ordering_gives_the_same_direct_solution() {
+    let mut reference = direct();
+    run(&mut reference);
+    for ordering in ["colamd", "nested-dissection"] {
+        let mut other = cavity(&[
+            ("jacobian_reuse", false.into()),
+            ("lu_precision", "double".into()),
+            ("lu_ordering", ordering.into()),
+        ]);
+        run(&mut other);
+        let gap = difference(&other, &reference);
+        eprintln!("{ordering}: gap {gap:.2e}");
+        assert!(
+            gap < 1e-11,
+            "{ordering} differs from node-colamd by {gap:.2e}"
+        );
+    }
+}
+
+/// With one Newton step per time step the first correction is the last:
+/// `first_krylov_tolerance` is not used, and the bits are those of the default.
+#[test]
+fn one_newton_step_solves_to_the_krylov_tolerance() {
+    let mut reference = cavity(&[]);
+    let log = run(&mut reference);
+    let mut loose_first = cavity(&[("first_krylov_tolerance", 1e-2.into())]);
+    assert_eq!(run(&mut loose_first), log);
+    assert!(loose_first.solver.fields.velocity == reference.solver.fields.velocity);
+}
+
 #[test]
 fn bad_linear_solve_keys_are_refused_by_name() {
-    let cases: [(&str, toml::Value); 6] = [
+    let cases: [(&str, toml::Value); 8] = [
         ("krylov_tolerance", 0.0.into()),
+        ("first_krylov_tolerance", 1.0.into()),
         ("krylov_tolerance", 1.0.into()),
         ("krylov_tolerance", f64::NAN.into()),
         ("max_krylov_iterations", 0.into()),
         ("max_krylov_iterations", 1001.into()),
         ("lu_precision", "half".into()),
+        ("lu_ordering", "metis".into()),
     ];
     for (key, value) in cases {
         let table = common::fluid_table("cavity.toml", |fluid| {

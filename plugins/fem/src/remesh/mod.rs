@@ -191,12 +191,10 @@ impl FemSolver {
         conditions: Conditions,
         fields: Fields,
     ) -> Result<FemSolver, String> {
-        let mut solver = FemSolver::new(mesh, conditions, self.constants, self.newton, fields)?;
-        solver.linear.settings = self.linear.settings;
+        let (constants, newton, linear) = (self.constants, self.newton, self.linear.settings);
+        let mut solver =
+            FemSolver::with_linear(mesh, conditions, constants, newton, fields, linear)?;
         solver.lu_threads = self.lu_threads;
-        if solver.linear.lu.ordering != self.linear.lu.ordering {
-            solver.set_column_ordering(self.linear.lu.ordering)?;
-        }
         Ok(solver)
     }
 }
