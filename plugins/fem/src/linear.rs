@@ -20,7 +20,9 @@ pub struct LinearSettings {
     /// The same for the first Newton correction of each step, whose error the next
     /// Newton iteration removes (the forcing term of an inexact Newton method,
     /// Eisenstat & Walker 1996, SIAM J. Sci. Comput. 17, 16): every later correction,
-    /// the last among them, is solved to `krylov_tolerance`. Default 1e-10.
+    /// the last among them, is solved to `krylov_tolerance`. Default 1e-6: τ is held
+    /// from the first iterate, so a looser solve moves the converged fields (by 2.5e-7
+    /// at 1e-3 on the cavity, 2e-10 at 1e-6: tests/newton_stop.rs).
     pub first_krylov_tolerance: f64,
     /// GMRES iterations (preconditioner solves) before the LU is refreshed. Default 10.
     pub max_krylov_iterations: usize,
@@ -36,7 +38,7 @@ impl Default for LinearSettings {
         LinearSettings {
             jacobian_reuse: true,
             krylov_tolerance: 1e-10,
-            first_krylov_tolerance: 1e-10,
+            first_krylov_tolerance: 1e-6,
             max_krylov_iterations: 10,
             factor_precision: FactorPrecision::Single,
             column_ordering: ColumnOrdering::default(),

@@ -38,8 +38,8 @@ pub struct FemParams {
     pub krylov_tolerance: f64,
     /// The same for the first Newton correction of each step (the next iteration
     /// corrects its error; with `newton_iterations = 1`, `krylov_tolerance` holds), in
-    /// (0, 1). Default 1e-10.
-    #[serde(default = "default_krylov_tolerance")]
+    /// (0, 1). Default 1e-6.
+    #[serde(default = "default_first_krylov_tolerance")]
     pub first_krylov_tolerance: f64,
     /// GMRES iterations before the LU is refreshed, 1 to 1000. Default 10.
     #[serde(default = "default_max_krylov_iterations")]
@@ -147,6 +147,10 @@ fn yes() -> bool {
 
 fn default_krylov_tolerance() -> f64 {
     1e-10
+}
+
+fn default_first_krylov_tolerance() -> f64 {
+    1e-6
 }
 
 fn default_max_krylov_iterations() -> usize {
