@@ -34,6 +34,9 @@ pub struct Gmres {
     rotated_rhs: Vec<f64>,
     coefficients: Vec<f64>,
     residual: Vec<f64>,
+    /// The row indices last checked by `node_blocks` (address, length) and the answer:
+    /// a Newton step's Jacobians share one pattern.
+    blocks: Option<(usize, usize, bool)>,
 }
 
 impl Gmres {
@@ -49,6 +52,7 @@ impl Gmres {
             rotated_rhs: vec![0.0; m + 1],
             coefficients: vec![0.0; m],
             residual: vec![0.0; n],
+            blocks: None,
         }
     }
 
@@ -70,6 +74,16 @@ impl Gmres {
     ) -> KrylovOutcome {
         let n = b.len();
         let m = self.max_iterations;
+        let rows = jacobian.row_idx();
+        let key = (rows.as_ptr() as usize, rows.len());
+        let blocked = match self.blocks {
+            Some((address, len, blocked)) if (address, len) == key => blocked,
+            _ => {
+                let blocked = node_blocks(jacobian);
+                self.blocks = Some((key.0, key.1, blocked));
+                blocked
+            }
+        };
         let beta = norm(b);
         if beta == 0.0 {
             delta.fill(0.0);
@@ -79,7 +93,7 @@ impl Gmres {
                 converged: true,
             };
         }
-        multiply(jacobian, delta, &mut self.residual);
+        multiply(jacobian, blocked, delta, &mut self.residual);
         for (r, &bi) in self.residual.iter_mut().zip(b) {
             *r = bi - *r;
         }
@@ -109,7 +123,7 @@ impl Gmres {
             z.copy_from_slice(&done[k * n..]);
             precondition(z);
             let w = &mut rest[..n];
-            multiply(jacobian, z, w);
+            multiply(jacobian, blocked, z, w);
             let h = &mut self.hessenberg[k * (m + 1)..(k + 1) * (m + 1)];
             for (i, v) in done.chunks_exact(n).enumerate() {
                 h[i] = dot(w, v);
@@ -146,7 +160,7 @@ impl Gmres {
             }
         }
         self.combine(steps, n, delta);
-        multiply(jacobian, delta, &mut self.residual);
+        multiply(jacobian, blocked, delta, &mut self.residual);
         for (r, &bi) in self.residual.iter_mut().zip(b) {
             *r = bi - *r;
         }
@@ -179,16 +193,39 @@ impl Gmres {
 }
 
 /// y = A x, column by column, each column's entries in storage order: the order of
-/// operations of faer's `sparse_dense_matmul` (so the same bits), without its
-/// per-entry indexing overhead.
-fn multiply(a: SparseColMatRef<'_, usize, f64>, x: &[f64], y: &mut [f64]) {
+/// operations of faer's `sparse_dense_matmul`, so the same bits. Where every column
+/// holds whole node blocks (rows 3 a, 3 a + 1, 3 a + 2 together, `crate::pattern`), one
+/// row index is read per block.
+fn multiply(a: SparseColMatRef<'_, usize, f64>, blocked: bool, x: &[f64], y: &mut [f64]) {
     assert!(a.ncols() == x.len() && a.nrows() == y.len());
     y.fill(0.0);
     for (j, &xj) in x.iter().enumerate() {
-        for (&i, &v) in a.row_idx_of_col_raw(j).iter().zip(a.val_of_col(j)) {
-            y[i] += v * xj;
+        let (rows, values) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
+        if blocked {
+            for (r, v) in rows.chunks_exact(3).zip(values.chunks_exact(3)) {
+                let y = &mut y[r[0]..r[0] + 3];
+                y[0] += v[0] * xj;
+                y[1] += v[1] * xj;
+                y[2] += v[2] * xj;
+            }
+        } else {
+            for (&i, &v) in rows.iter().zip(values) {
+                y[i] += v * xj;
+            }
         }
     }
+}
+
+/// Whether every column's rows come in triples 3 a, 3 a + 1, 3 a + 2.
+fn node_blocks(a: SparseColMatRef<'_, usize, f64>) -> bool {
+    a.nrows() % 3 == 0
+        && (0..a.ncols()).all(|j| {
+            let rows = a.row_idx_of_col_raw(j);
+            rows.len() % 3 == 0
+                && rows
+                    .chunks_exact(3)
+                    .all(|r| r[0] % 3 == 0 && r[1] == r[0] + 1 && r[2] == r[0] + 2)
+        })
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -240,5 +277,48 @@ mod tests {
         let outcome = Gmres::new(n, 3).solve(a.as_ref(), jacobi, &b, &mut delta, 1e-12);
         assert!(!outcome.converged && outcome.iterations == 3, "{outcome:?}");
         assert!(outcome.relative_residual > 1e-6, "{outcome:?}");
+    }
+
+    /// The node-block product against faer's, bit for bit, on a matrix of 3 × 3 blocks
+    /// (two nodes coupled, one alone) with values of all magnitudes.
+    #[test]
+    fn the_block_product_has_faers_bits() {
+        use faer::sparse::linalg::matmul::sparse_dense_matmul;
+        use faer::{Accum, MatMut, MatRef, Par};
+        let blocks = [(0, 0), (0, 1), (1, 0), (1, 1), (2, 2)];
+        let mut triplets = Vec::new();
+        for (k, &(a, b)) in blocks.iter().enumerate() {
+            for i in 0..3 {
+                for j in 0..3 {
+                    let v = ((k * 9 + i * 3 + j) as f64 * 0.37).sin()
+                        * 10f64.powi((i + j) as i32 * 3 - 6);
+                    triplets.push(Triplet::new(3 * a + i, 3 * b + j, v));
+                }
+            }
+        }
+        let a = SparseColMat::<usize, f64>::try_new_from_triplets(9, 9, &triplets).unwrap();
+        assert!(node_blocks(a.as_ref()));
+        let x: Vec<f64> = (0..9).map(|i| (i as f64 * 1.3).cos() * 1e3).collect();
+        let (mut ours, mut theirs) = (vec![0.0; 9], vec![0.0; 9]);
+        multiply(a.as_ref(), true, &x, &mut ours);
+        sparse_dense_matmul(
+            MatMut::from_column_major_slice_mut(&mut theirs, 9, 1),
+            Accum::Replace,
+            a.as_ref(),
+            MatRef::from_column_major_slice(&x, 9, 1),
+            1.0,
+            Par::Seq,
+        );
+        assert!(
+            ours.iter()
+                .zip(&theirs)
+                .all(|(p, q)| p.to_bits() == q.to_bits())
+        );
+        multiply(a.as_ref(), false, &x, &mut ours);
+        assert!(
+            ours.iter()
+                .zip(&theirs)
+                .all(|(p, q)| p.to_bits() == q.to_bits())
+        );
     }
 }
