@@ -4,6 +4,7 @@
 mod block;
 mod contacts;
 mod grouping;
+mod newton;
 mod params;
 mod polish;
 mod progress;

@@ -22,6 +22,7 @@ use faer::{Conj, MatMut, Par};
 use sablier_framework::model::perp;
 
 use crate::contacts::{Contact, SolverBody};
+use crate::newton::normal_equations;
 use crate::solver::{apply_impulses, contact_velocity};
 
 /// Relative diagonal shift ε that makes a hyperstatic system solvable. The system is
@@ -42,7 +43,7 @@ const MAX_SOLVES: usize = 3;
 const SLACK_FRACTION: f64 = 0.1;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
-enum State {
+pub(crate) enum State {
     Open,
     /// Closed, without friction: the normal impulse is the only unknown.
     Closed,
@@ -55,14 +56,20 @@ enum State {
 /// Workspace of the active-set solve, kept between steps.
 #[derive(Default)]
 pub struct ActiveSetSolve {
-    state: Vec<State>,
+    pub(crate) state: Vec<State>,
     /// Index of each contact's normal unknown; its tangential one follows when sticking.
     unknown: Vec<usize>,
     /// (body, contact) for every contact side on a grain, sorted by body.
     sides: Vec<(u32, u32)>,
     triplets: Vec<Triplet<usize, usize, f64>>,
     solution: Vec<f64>,
-    saved: Vec<(f64, f64)>,
+    pub(crate) saved: Vec<(f64, f64)>,
+    /// Proximal shift added to `HYPERSTATIC_SHIFT` by the Newton solve's globalisation.
+    pub(crate) proximal: f64,
+    /// Solve the least-squares problem of the system (its normal equations) instead.
+    pub(crate) least_squares: bool,
+    /// The system's entries sorted by row, for its normal equations.
+    rows: Vec<Triplet<usize, usize, f64>>,
     numeric: NumericLu<usize, f64>,
     /// The right-hand side and a refinement step of the last solve.
     rhs: Vec<f64>,
@@ -163,7 +170,7 @@ impl ActiveSetSolve {
         }));
     }
 
-    fn list_sides(&mut self, contacts: &[Contact], static_body: usize) {
+    pub(crate) fn list_sides(&mut self, contacts: &[Contact], static_body: usize) {
         self.sides.clear();
         for (k, c) in contacts.iter().enumerate() {
             self.sides.push((c.i, k as u32));
@@ -176,7 +183,7 @@ impl ActiveSetSolve {
 
     /// Assembles and solves the linear system of the guessed states; sets the contacts'
     /// impulses and the bodies' velocities. False if the system is singular.
-    fn solve_guess(
+    pub(crate) fn solve_guess(
         &mut self,
         contacts: &mut [Contact],
         bodies: &mut [SolverBody],
@@ -249,13 +256,13 @@ impl ActiveSetSolve {
 }
 
 /// Sets `bodies` to the free velocities plus every contact's impulse.
-fn reload(contacts: &[Contact], bodies: &mut [SolverBody], free: &[SolverBody]) {
+pub(crate) fn reload(contacts: &[Contact], bodies: &mut [SolverBody], free: &[SolverBody]) {
     bodies.copy_from_slice(free);
     apply_impulses(bodies, contacts);
 }
 
 /// The state of a contact just closed: sticking where it has friction.
-fn closed(c: &Contact, frictionless: bool) -> State {
+pub(crate) fn closed(c: &Contact, frictionless: bool) -> State {
     if frictionless || c.mu == 0.0 {
         State::Closed
     } else {
@@ -268,7 +275,7 @@ fn closed(c: &Contact, frictionless: bool) -> State {
 /// a column where nothing pushes sideways): below machine epsilon relative to the
 /// normal impulse a double-precision solve resolves nothing, and kept it seeds a
 /// sideways motion that an unstable packing (a column of grains) amplifies.
-fn clamp_to_laws(contacts: &mut [Contact]) {
+pub(crate) fn clamp_to_laws(contacts: &mut [Contact]) {
     for c in contacts {
         c.normal_impulse = c.normal_impulse.max(0.0);
         let bound = c.mu * c.normal_impulse;
@@ -357,11 +364,15 @@ impl ActiveSetSolve {
 
     /// Factorises the assembled system and solves it in place of `solution`.
     fn factor_and_solve(&mut self, unknowns: usize) -> bool {
+        if self.least_squares {
+            let system = (&mut self.triplets, &mut self.solution, &mut self.diagonal);
+            normal_equations(system, &mut self.rows, unknowns);
+        }
         let unshifted = self.triplets.len();
         self.rhs.clone_from(&self.solution);
         for (k, &d) in self.diagonal.iter().enumerate() {
             self.triplets
-                .push(Triplet::new(k, k, HYPERSTATIC_SHIFT * d));
+                .push(Triplet::new(k, k, (HYPERSTATIC_SHIFT + self.proximal) * d));
         }
         let Ok(matrix) =
             SparseColMat::<usize, f64>::try_new_from_triplets(unknowns, unknowns, &self.triplets)

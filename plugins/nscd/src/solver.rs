@@ -25,6 +25,7 @@ use crate::block::BlockSolve;
 use crate::contacts::{
     Contact, ContactSet, Scene, SolverBody, WALL_FLAG, load_bodies, store_bodies,
 };
+use crate::newton::NewtonSolve;
 use crate::params::{Convergence, NscdSettings, Polish, QUIET_DISPLACEMENT, Sweeps};
 use crate::polish::ActiveSetSolve;
 use crate::progress::Progress;
@@ -50,6 +51,11 @@ pub struct Nscd {
     /// polish is on).
     free_bodies: Vec<SolverBody>,
     active_set: ActiveSetSolve,
+    newton: NewtonSolve,
+    /// The last polish was the Newton solve's, after the active-set solve had failed:
+    /// the next polish goes to the Newton solve at once (a resting hyperstatic bed,
+    /// where the active-set solve fails on every step).
+    newton_first: bool,
     /// Sweeps between polishes: the interval, doubled by each failed polish up to
     /// `MAX_POLISH_BACKOFF` intervals, reset by a success, across steps. Where the
     /// active set keeps changing (a flowing bed) failed polishes stay a small share of
@@ -116,7 +122,7 @@ pub(crate) fn contact_velocity(bodies: &[SolverBody], c: &Contact) -> (f64, f64)
 ///   p_n ← max(0, (p_n + b_n / W_nn) − (v_j − v_i)·(n / W_nn))
 ///   p_t ← proj(p_t − b_t / W_tt − (v_j − v_i)·(t / W_tt) + (ω_i r_i + ω_j r_j) / W_tt)
 #[inline(always)]
-fn local_solve(
+pub(crate) fn local_solve(
     bodies: &[SolverBody],
     c: &Contact,
     relaxation: f64,
@@ -145,7 +151,7 @@ fn local_solve(
 
 /// The relative displacement over the step (m) that an impulse change corrects.
 #[inline(always)]
-fn correction(c: &Contact, dpn: f64, dpt: f64) -> f64 {
+pub(crate) fn correction(c: &Contact, dpn: f64, dpt: f64) -> f64 {
     (dpn.abs() * c.wnn_dt).max(dpt.abs() * c.wtt_dt)
 }
 
@@ -167,6 +173,8 @@ impl Nscd {
             bodies: Vec::new(),
             free_bodies: Vec::new(),
             active_set: ActiveSetSolve::default(),
+            newton: NewtonSolve::default(),
+            newton_first: false,
             polish_wait: settings.polish_interval,
             steps_to_polish: 0,
             polished_solves: 0,
@@ -340,8 +348,17 @@ impl Nscd {
         };
     }
 
-    /// Hands the current impulses to the active-set solve; true if it solved the step.
+    /// Hands the current impulses to the active-set solve, and where its candidate fails
+    /// the verification, to the Newton solve; true if one of them solved the step.
     fn polish(&mut self, frictionless: bool) -> bool {
+        let (contacts, bodies) = (&self.set.contacts, &self.bodies);
+        if NewtonSolve::already_solved(contacts, bodies, self.settings.tolerance, frictionless) {
+            return self.verify(frictionless);
+        }
+        if self.newton_first {
+            self.newton_first = self.newton_polish(frictionless);
+            return self.newton_first;
+        }
         let candidate = self.active_set.solve(
             &mut self.set.contacts,
             &mut self.bodies,
@@ -350,13 +367,37 @@ impl Nscd {
             frictionless,
         );
         self.moved.fill(true);
-        if candidate && !self.verify(frictionless) {
+        if candidate && self.verify(frictionless) {
+            return true;
+        }
+        if candidate {
+            self.active_set
+                .restore(&mut self.set.contacts, &mut self.bodies, &self.free_bodies);
+            self.moved.fill(true);
+        }
+        self.newton_first = self.newton_polish(frictionless);
+        self.newton_first
+    }
+
+    /// The globalised Newton solve (`newton.rs`) from Gauss–Seidel's impulses, where the
+    /// active-set solve has failed; true if it solved the step.
+    fn newton_polish(&mut self, frictionless: bool) -> bool {
+        let solved = self.newton.solve(
+            &mut self.active_set,
+            &mut self.set.contacts,
+            &mut self.bodies,
+            &self.free_bodies,
+            self.settings.tolerance,
+            frictionless,
+        );
+        self.moved.fill(true);
+        if solved && !self.verify(frictionless) {
             self.active_set
                 .restore(&mut self.set.contacts, &mut self.bodies, &self.free_bodies);
             self.moved.fill(true);
             return false;
         }
-        candidate
+        solved
     }
 
     /// At an empty worklist: true if the solve has converged, otherwise the contacts to

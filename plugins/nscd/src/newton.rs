@@ -1,0 +1,263 @@
+//! A globalised semismooth Newton solve of the exact Coulomb contact problem, for the
+//! steps where the active-set solve's state switches cycle (a resting, hyperstatic,
+//! frictional bed) or Gauss–Seidel has spent its cap.
+//!
+//! With ρ_n = 1/W_nn, ρ_t = 1/W_tt and u = u_free + W p, the Alart–Curnier function
+//! (Alart & Curnier 1991; Acary, Brémond & Huber 2018, §3) is, per contact,
+//!   z_n = p_n − ρ_n (u_n − b_n),   F_n = p_n − max(0, z_n),
+//!   z_t = p_t − ρ_t u_t,           F_t = p_t − proj_[−μ max(0, z_n), μ max(0, z_n)](z_t),
+//! whose zeros are the solutions of the contact laws, and whose F is exactly the impulse
+//! change of Gauss–Seidel's local solve (−F = `local_solve` at the current velocities).
+//! A generalised Jacobian of F follows from the sign of z at the current impulses:
+//!   z_n ≤ 0:           open,  Newton sets p = 0;
+//!   |z_t| ≤ μ z_n:      stick, ρ W Δp = −F on both rows;
+//!   z_t = ±(> μ z_n):   slide, ρ_n W_n Δp = −F_n and p_t + Δp_t = ±μ (p_n + Δp_n);
+//! which is the active-set system of `polish.rs` with these states, so its assembly and
+//! sparse LU give the Newton point. Globalisation (Acary et al. 2018, §5.2): a
+//! backtracking Armijo line search on the merit ψ = Σ (|F_n| W_nn dt)² + (|F_t| W_tt dt)²
+//! (the squared displacements that the verification measures), and where no step
+//! decreases ψ, a proximal shift λ diag(W) on the system, grown tenfold until one does
+//! and shrunk after each accepted step. The Newton direction is a descent direction of
+//! ψ for any diagonal weighting, so the line search only fails near a kink of F or
+//! where the shifted system of a singular W is inconsistent.
+
+use faer::sparse::Triplet;
+
+use crate::contacts::{Contact, SolverBody};
+use crate::polish::{ActiveSetSolve, State, clamp_to_laws, closed, reload};
+use crate::solver::{contact_velocity, local_solve};
+
+/// Newton iterations allowed per solve.
+const MAX_NEWTON: usize = 20;
+
+/// The solve stops once no contact's local correction exceeds this fraction of the
+/// tolerance: well inside it, so that a bed at rest stays at rest to round-off.
+const TARGET_FRACTION: f64 = 1e-4;
+
+/// A step whose warm start leaves no local correction above this fraction of the
+/// tolerance needs no solve: round-off (a column at rest keeps its floor force to 1e-9
+/// only if the polish's exactness is kept to far below the target).
+const SOLVED_FRACTION: f64 = 1e-10;
+
+/// Armijo's sufficient decrease σ: ψ(p + α d) ≤ (1 − 2 σ α) ψ(p).
+const ARMIJO: f64 = 1e-4;
+
+/// The shortest step of the line search.
+const MIN_STEP: f64 = 1.0 / 256.0;
+
+/// The first proximal shift (relative to diag W), and the largest before giving up.
+const PROXIMAL_START: f64 = 1e-6;
+const PROXIMAL_MAX: f64 = 1e2;
+
+/// Workspace of the Newton solve, kept between steps.
+#[derive(Default)]
+pub struct NewtonSolve {
+    /// The impulses at the current iterate, and at the Newton point.
+    start: Vec<(f64, f64)>,
+    full: Vec<(f64, f64)>,
+    /// Newton iterations (one sparse LU each) over all solves.
+    pub iterations: u64,
+}
+
+/// ψ and the largest local correction (m) at the current velocities.
+fn merit(contacts: &[Contact], bodies: &[SolverBody], frictionless: bool) -> (f64, f64) {
+    let (mut sum, mut largest) = (0.0, 0.0f64);
+    for c in contacts {
+        let (dpn, dpt) = local_solve(bodies, c, 1.0, frictionless);
+        let (a, b) = (dpn.abs() * c.wnn_dt, dpt.abs() * c.wtt_dt);
+        sum += a * a + b * b;
+        largest = largest.max(a).max(b);
+    }
+    (sum, largest)
+}
+
+fn impulses(contacts: &[Contact], into: &mut Vec<(f64, f64)>) {
+    into.clear();
+    into.extend(
+        contacts
+            .iter()
+            .map(|c| (c.normal_impulse, c.tangent_impulse)),
+    );
+}
+
+/// Sets the impulses to start + step (full − start).
+fn set_between(contacts: &mut [Contact], start: &[(f64, f64)], full: &[(f64, f64)], step: f64) {
+    for ((c, &(n0, t0)), &(n1, t1)) in contacts.iter_mut().zip(start).zip(full) {
+        c.normal_impulse = n0 + step * (n1 - n0);
+        c.tangent_impulse = t0 + step * (t1 - t0);
+    }
+}
+
+/// The states of F's generalised Jacobian at the current impulses (module doc).
+fn newton_states(
+    state: &mut Vec<State>,
+    contacts: &[Contact],
+    bodies: &[SolverBody],
+    frictionless: bool,
+) {
+    state.clear();
+    state.extend(contacts.iter().map(|c| {
+        let (u_n, u_t) = contact_velocity(bodies, c);
+        let z_n = c.normal_impulse + (c.bias_n - u_n) * c.inv_wnn;
+        if z_n <= 0.0 {
+            return State::Open;
+        }
+        let closed = closed(c, frictionless);
+        if closed == State::Closed {
+            return closed;
+        }
+        let z_t = c.tangent_impulse - u_t * c.inv_wtt;
+        match z_t.abs() <= c.mu * z_n {
+            true => State::Stick,
+            false => State::Slide(z_t.signum()),
+        }
+    }));
+}
+
+impl NewtonSolve {
+    /// True if no local correction at the current velocities exceeds the Newton
+    /// solve's target: a step warm-started from an exact solve at rest needs none.
+    pub fn already_solved(
+        contacts: &[Contact],
+        bodies: &[SolverBody],
+        tolerance: f64,
+        frictionless: bool,
+    ) -> bool {
+        merit(contacts, bodies, frictionless).1 <= SOLVED_FRACTION * tolerance
+    }
+
+    /// Solves the step's contact problem from the impulses `contacts` hold (and the
+    /// velocities `bodies` hold with them). True: no local correction exceeds
+    /// `tolerance`, and the contacts and `bodies` hold the solution. False: both are as
+    /// they were.
+    pub fn solve(
+        &mut self,
+        active: &mut ActiveSetSolve,
+        contacts: &mut [Contact],
+        bodies: &mut [SolverBody],
+        free: &[SolverBody],
+        tolerance: f64,
+        frictionless: bool,
+    ) -> bool {
+        impulses(contacts, &mut active.saved);
+        reload(contacts, bodies, free);
+        let (mut psi, mut largest) = merit(contacts, bodies, frictionless);
+        active.list_sides(contacts, bodies.len() - 1);
+        active.proximal = 0.0;
+        active.least_squares = true;
+        for _ in 0..MAX_NEWTON {
+            if largest <= TARGET_FRACTION * tolerance {
+                break;
+            }
+            self.iterations += 1;
+            impulses(contacts, &mut self.start);
+            newton_states(&mut active.state, contacts, bodies, frictionless);
+            let solved = active.solve_guess(contacts, bodies, free);
+            let mut accepted = None;
+            if solved {
+                impulses(contacts, &mut self.full);
+                accepted = self.line_search(contacts, bodies, free, psi, frictionless);
+            }
+            match accepted {
+                Some((p, l)) => {
+                    (psi, largest) = (p, l);
+                    active.proximal = if active.proximal > PROXIMAL_START {
+                        0.1 * active.proximal
+                    } else {
+                        0.0
+                    };
+                }
+                None => {
+                    set_between(contacts, &self.start, &self.start, 0.0);
+                    reload(contacts, bodies, free);
+                    if largest <= tolerance {
+                        break;
+                    }
+                    active.proximal = (10.0 * active.proximal).max(PROXIMAL_START);
+                    if active.proximal > PROXIMAL_MAX {
+                        break;
+                    }
+                }
+            }
+        }
+        active.proximal = 0.0;
+        active.least_squares = false;
+        clamp_to_laws(contacts);
+        reload(contacts, bodies, free);
+        if merit(contacts, bodies, frictionless).1 <= tolerance {
+            return true;
+        }
+        active.restore(contacts, bodies, free);
+        false
+    }
+
+    /// Backtracks from the Newton point towards the current iterate; the merit and the
+    /// largest correction of the step accepted, which the contacts then hold.
+    fn line_search(
+        &self,
+        contacts: &mut [Contact],
+        bodies: &mut [SolverBody],
+        free: &[SolverBody],
+        psi: f64,
+        frictionless: bool,
+    ) -> Option<(f64, f64)> {
+        let mut step = 1.0;
+        while step >= MIN_STEP {
+            set_between(contacts, &self.start, &self.full, step);
+            reload(contacts, bodies, free);
+            let (trial, largest) = merit(contacts, bodies, frictionless);
+            if trial <= (1.0 - 2.0 * ARMIJO * step) * psi {
+                return Some((trial, largest));
+            }
+            step *= 0.5;
+        }
+        None
+    }
+}
+
+/// A linear system's entries, right-hand side and diagonal scale.
+pub(crate) type System<'a> = (
+    &'a mut Vec<Triplet<usize, usize, f64>>,
+    &'a mut Vec<f64>,
+    &'a mut Vec<f64>,
+);
+
+/// Replaces the system A x = r (`triplets`, duplicates summed; `rhs`) by its normal
+/// equations AᵀA x = Aᵀ r, and `diagonal` by diag(AᵀA): a Levenberg–Marquardt step.
+/// Where a hyperstatic packing's closed constraints cannot all hold (W singular, r
+/// outside its range), the shifted system's step grows as the part of r outside the
+/// range over the shift (0.6 m against a tolerance of 5e-8 m, in the settled bed); the
+/// least-squares step leaves that part of r as a residual instead.
+pub(crate) fn normal_equations(
+    (triplets, rhs, diagonal): System<'_>,
+    rows: &mut Vec<Triplet<usize, usize, f64>>,
+    unknowns: usize,
+) {
+    rows.clone_from(triplets);
+    rows.sort_unstable_by_key(|t| (t.row, t.col));
+    // Duplicates summed first: each product is then formed once.
+    rows.dedup_by(|b, a| {
+        let same = a.row == b.row && a.col == b.col;
+        if same {
+            a.val += b.val;
+        }
+        same
+    });
+    triplets.clear();
+    let mut projected = vec![0.0; unknowns];
+    diagonal.clear();
+    diagonal.resize(unknowns, 0.0);
+    for row in rows.chunk_by(|a, b| a.row == b.row) {
+        let r = rhs[row[0].row];
+        for a in row {
+            projected[a.col] += a.val * r;
+            for b in row {
+                triplets.push(Triplet::new(a.col, b.col, a.val * b.val));
+            }
+        }
+    }
+    for t in triplets.iter().filter(|t| t.row == t.col) {
+        diagonal[t.row] += t.val;
+    }
+    *rhs = projected;
+}
