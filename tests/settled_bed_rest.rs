@@ -1,0 +1,52 @@
+//! The settled bed of `cases/settled_bed.toml` (1 mm grains, solid fraction 0.77, fluid
+//! step 1e-2 s) comes to rest at the NSCD defaults, for ρ_p / ρ_f = 1.1 and 1000 (issue
+//! "coupling", Stability). Gauss–Seidel alone stops within its tolerance on every step
+//! and leaves the grains jiggling at about tolerance / dt: 1.2e-5 m/s (ratio 1.1) and
+//! 4.6e-5 m/s with a kinetic energy that grows (ratio 1000), at 2 s. The active-set
+//! polish fails on this hyperstatic frictional bed (its state switches cycle), and the
+//! Newton solve of `plugins/nscd/src/newton.rs` finishes those steps.
+//!
+//! The run is 2 s: the bed settles within about 1.3 s. The fluid speed is not asserted
+//! here: the clear water above the bed decays viscously over several seconds, and
+//! reaches 1e-6 m/s at 6.5 s (ratio 1.1) and 9 s (ratio 1000), which takes minutes to
+//! run (BENCHMARKS.md, "NSCD on the settled bed").
+
+mod common;
+
+use common::{case, run};
+
+/// The kinetic energy below which it is round-off of the Newton solve's target (a
+/// local correction of 1e-4 tolerance per step, grain speeds of about 1e-9 m/s).
+const FLOOR: f64 = 1e-19;
+
+fn settled_bed_comes_to_rest(density: &str, label: &str) {
+    let overrides = ["case.end_time=2", density];
+    let (summary, series, _) = run(&case("settled_bed.toml"), &overrides, label);
+    assert_eq!(summary.status, "completed", "{:?}", summary.error);
+    assert_eq!(summary.grains_lost, 0);
+    let times = series.numbers("t");
+    let kinetic = series.numbers("kinetic_energy");
+    let speed = series.numbers("max_speed");
+    let mut previous = f64::INFINITY;
+    for k in (0..times.len()).filter(|&k| times[k] >= 1.4 - 1e-9) {
+        let (t, energy) = (times[k], kinetic[k]);
+        assert!(speed[k] < 1e-6, "{density}, t = {t}: grains at {:e} m/s", speed[k]);
+        assert!(
+            energy < previous || energy < FLOOR,
+            "{density}, t = {t}: kinetic energy {energy:e} J after {previous:e} J"
+        );
+        previous = energy;
+    }
+    let last = speed.last().copied().unwrap_or(f64::NAN);
+    assert!(last < 1e-7, "{density}: grains at {last:e} m/s at the end");
+}
+
+#[test]
+fn a_light_settled_bed_comes_to_rest() {
+    settled_bed_comes_to_rest("generate[0].density=1100", "settled_bed_rest_1100");
+}
+
+#[test]
+fn a_heavy_settled_bed_comes_to_rest() {
+    settled_bed_comes_to_rest("generate[0].density=1e6", "settled_bed_rest_1e6");
+}
