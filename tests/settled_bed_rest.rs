@@ -30,7 +30,11 @@ fn settled_bed_comes_to_rest(density: &str, label: &str) {
     let mut previous = f64::INFINITY;
     for k in (0..times.len()).filter(|&k| times[k] >= 1.4 - 1e-9) {
         let (t, energy) = (times[k], kinetic[k]);
-        assert!(speed[k] < 1e-6, "{density}, t = {t}: grains at {:e} m/s", speed[k]);
+        assert!(
+            speed[k] < 1e-6,
+            "{density}, t = {t}: grains at {:e} m/s",
+            speed[k]
+        );
         assert!(
             energy < previous || energy < FLOOR,
             "{density}, t = {t}: kinetic energy {energy:e} J after {previous:e} J"
