@@ -15,8 +15,9 @@ mod common;
 
 use common::{case, run};
 
-/// The kinetic energy below which it is round-off of the Newton solve's target (a
-/// local correction of 1e-4 tolerance per step, grain speeds of about 1e-9 m/s).
+/// The kinetic energy below which it is round-off of the solve at rest: in a 10 s run
+/// it rose and fell below this after 2.3 s, at grain speeds of about 1e-9 m/s, while
+/// the residual of a wedged corner grain was being worked off.
 const FLOOR: f64 = 1e-19;
 
 fn settled_bed_comes_to_rest(density: &str, label: &str) {

@@ -31,13 +31,10 @@ use crate::solver::{contact_velocity, local_solve};
 const MAX_NEWTON: usize = 20;
 
 /// The solve stops once no contact's local correction exceeds this fraction of the
-/// tolerance: well inside it, so that a bed at rest stays at rest to round-off.
-const TARGET_FRACTION: f64 = 1e-4;
-
-/// A step whose warm start leaves no local correction above this fraction of the
-/// tolerance needs no solve: round-off (a column at rest keeps its floor force to 1e-9
-/// only if the polish's exactness is kept to far below the target).
-const SOLVED_FRACTION: f64 = 1e-10;
+/// tolerance: round-off, so that a column at rest keeps its floor force to 1e-9 (a
+/// target of 1e-4 left the polished column of 100 2.5e-7 off), and a step warm-started
+/// from such a solve needs none.
+const TARGET_FRACTION: f64 = 1e-10;
 
 /// Armijo's sufficient decrease σ: ψ(p + α d) ≤ (1 − 2 σ α) ψ(p).
 const ARMIJO: f64 = 1e-4;
@@ -123,7 +120,7 @@ impl NewtonSolve {
         tolerance: f64,
         frictionless: bool,
     ) -> bool {
-        merit(contacts, bodies, frictionless).1 <= SOLVED_FRACTION * tolerance
+        merit(contacts, bodies, frictionless).1 <= TARGET_FRACTION * tolerance
     }
 
     /// Solves the step's contact problem from the impulses `contacts` hold (and the
