@@ -8,8 +8,8 @@
 //!
 //! The run is 2 s: the bed settles within about 1.3 s. The fluid speed is not asserted
 //! here: the clear water above the bed decays viscously over several seconds, and
-//! reaches 1e-6 m/s at 6.5 s (ratio 1.1) and 9 s (ratio 1000), which takes minutes to
-//! run (BENCHMARKS.md, "NSCD on the settled bed").
+//! reaches 1e-6 m/s at 6.5 s (ratio 1.1) and 9 s (ratio 1000) in a run of
+//! `cases/settled_bed.toml --set case.end_time=10`, which takes minutes.
 
 mod common;
 
