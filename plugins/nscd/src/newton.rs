@@ -28,7 +28,7 @@ use crate::polish::{ActiveSetSolve, State, clamp_to_laws, closed, reload};
 use crate::solver::{contact_velocity, local_solve};
 
 /// Newton iterations allowed per solve.
-const MAX_NEWTON: usize = 20;
+const MAX_NEWTON: usize = 6;
 
 /// The solve stops once no contact's local correction exceeds this fraction of the
 /// tolerance: round-off, so that a column at rest keeps its floor force to 1e-9 (a

@@ -243,7 +243,7 @@ impl Nscd {
                 Polish::Auto => !any && self.steps_to_polish == 0 && self.quiet(dt),
             };
             if polish {
-                let solved = self.polish(frictionless);
+                let solved = self.polish(frictionless, !any && self.quiet(dt));
                 self.record_polish(solved);
                 if solved || (!any && self.converged_at_empty_worklist(frictionless)) {
                     return (updates, true);
@@ -259,7 +259,7 @@ impl Nscd {
         }
         // The last resort before the step is given up: Gauss–Seidel's active set is
         // often right where its impulses still converge slowly (a deep chain).
-        let solved = self.settings.polish == Polish::Auto && self.polish(frictionless);
+        let solved = self.settings.polish == Polish::Auto && self.polish(frictionless, false);
         self.polished_solves += solved as u64;
         (updates, solved)
     }
@@ -349,13 +349,17 @@ impl Nscd {
     }
 
     /// Hands the current impulses to the active-set solve, and where its candidate fails
-    /// the verification, to the Newton solve; true if one of them solved the step.
-    fn polish(&mut self, frictionless: bool) -> bool {
+    /// the verification and `newton` (a quiet step on which Gauss–Seidel has converged),
+    /// to the Newton solve; true if one of them solved the step. (Newton also on every
+    /// spent cap took the rejected share of `large_dt` from 41 % to 7 % and of the
+    /// resting pile from 27 % to 14 %, at 10× the wall time: its failed solves on
+    /// flowing beds cost up to 20 factorisations each.)
+    fn polish(&mut self, frictionless: bool, newton: bool) -> bool {
         let (contacts, bodies) = (&self.set.contacts, &self.bodies);
         if NewtonSolve::already_solved(contacts, bodies, self.settings.tolerance, frictionless) {
             return self.verify(frictionless);
         }
-        if self.newton_first {
+        if self.newton_first && newton {
             self.newton_first = self.newton_polish(frictionless);
             return self.newton_first;
         }
@@ -375,7 +379,7 @@ impl Nscd {
                 .restore(&mut self.set.contacts, &mut self.bodies, &self.free_bodies);
             self.moved.fill(true);
         }
-        self.newton_first = self.newton_polish(frictionless);
+        self.newton_first = newton && self.newton_polish(frictionless);
         self.newton_first
     }
 
