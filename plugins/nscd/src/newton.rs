@@ -1,6 +1,6 @@
 //! A globalised semismooth Newton solve of the exact Coulomb contact problem, for the
-//! steps where the active-set solve's state switches cycle (a resting, hyperstatic,
-//! frictional bed) or Gauss–Seidel has spent its cap.
+//! quiet converged steps where the active-set solve's state switches cycle (a resting,
+//! hyperstatic, frictional bed).
 //!
 //! With ρ_n = 1/W_nn, ρ_t = 1/W_tt and u = u_free + W p, the Alart–Curnier function
 //! (Alart & Curnier 1991; Acary, Brémond & Huber 2018, §3) is, per contact,
