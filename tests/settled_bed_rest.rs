@@ -16,8 +16,8 @@ mod common;
 use common::{case, run};
 
 /// The kinetic energy below which it is round-off of the solve at rest: in a 10 s run
-/// it rose and fell below this after 2.3 s, at grain speeds of about 1e-9 m/s, while
-/// the residual of a wedged corner grain was being worked off.
+/// at ratio 1.1 it fell at every output down to 4e-24 J (4.8 s), then wandered within a
+/// factor of 2–3 below 1e-23 J; at ratio 1000 it fell at every output to 3e-28 J.
 const FLOOR: f64 = 1e-19;
 
 fn settled_bed_comes_to_rest(density: &str, label: &str) {
