@@ -1,6 +1,8 @@
 //! The settled bed of `cases/settled_bed.toml` (1 mm grains, solid fraction 0.77, fluid
-//! step 1e-2 s) comes to rest at the NSCD defaults, for ρ_p / ρ_f = 1.1 and 1000 (issue
-//! "coupling", Stability). Gauss–Seidel alone stops within its tolerance on every step
+//! step 1e-2 s) comes to rest with `contact.nscd.newton = true`, which the case sets, for
+//! ρ_p / ρ_f = 1.1 and 1000 (issue "coupling", Stability). It is not the default yet: its
+//! factorisations cost 4–11× the wall time on dry drums and piles. Gauss–Seidel alone
+//! (the default) stops within its tolerance on every step
 //! and leaves the grains jiggling at about tolerance / dt: 1.2e-5 m/s (ratio 1.1) and
 //! 4.6e-5 m/s with a kinetic energy that grows (ratio 1000), at 2 s. The active-set
 //! polish fails on this hyperstatic frictional bed (its state switches cycle), and the

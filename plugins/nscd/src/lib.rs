@@ -69,6 +69,7 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
         polish_interval: params.polish_interval,
         far_gap,
         sweeps: params.sweeps,
+        newton: params.newton,
     })))
 }
 

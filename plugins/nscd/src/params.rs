@@ -44,6 +44,14 @@ pub struct NscdParams {
     /// The order of the sweeps over the listed contacts. Default: `forward`.
     #[serde(default)]
     pub sweeps: Sweeps,
+    /// Finish a quiet step that Gauss–Seidel has converged, and whose active-set polish
+    /// fails, with the globalised semismooth Newton solve (`newton.rs`): a resting
+    /// hyperstatic bed then rests exactly (`tests/settled_bed_rest.rs`). Each solve
+    /// costs a few sparse factorisations: 4–11× the wall time of the drum, the resting
+    /// pile and `large_dt`, so it is off until its factorisation is reused.
+    /// Default: false.
+    #[serde(default)]
+    pub newton: bool,
 }
 
 /// The order in which the sweeps visit the listed contacts (by cell, bottom row first).
@@ -126,6 +134,7 @@ pub struct NscdSettings {
     pub polish_interval: u32,
     pub far_gap: f64,
     pub sweeps: Sweeps,
+    pub newton: bool,
 }
 
 /// Default `far_gap`, in tolerances: 10 to 300 took 20–50 % fewer updates than `inf` on

@@ -243,7 +243,8 @@ impl Nscd {
                 Polish::Auto => !any && self.steps_to_polish == 0 && self.quiet(dt),
             };
             if polish {
-                let solved = self.polish(frictionless, !any && self.quiet(dt));
+                let newton = self.settings.newton && !any && self.quiet(dt);
+                let solved = self.polish(frictionless, newton);
                 self.record_polish(solved);
                 if solved || (!any && self.converged_at_empty_worklist(frictionless)) {
                     return (updates, true);

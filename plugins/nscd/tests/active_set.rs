@@ -25,6 +25,7 @@ fn settings(polish: Polish) -> NscdSettings {
         polish_interval: 50,
         far_gap: 0.0,
         sweeps: Sweeps::Forward,
+        newton: false,
     }
 }
 

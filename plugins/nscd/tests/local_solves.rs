@@ -39,6 +39,7 @@ fn settings(convergence: Convergence, far_gap: f64) -> NscdSettings {
         polish_interval: 50,
         far_gap,
         sweeps: Sweeps::Forward,
+        newton: false,
     }
 }
 
