@@ -150,6 +150,10 @@ fn check_common(name: &str, run: &Outcome, expect: &Expect) {
     );
     for (k, column) in series.header.iter().enumerate() {
         for row in &series.rows {
+            // A solver that measures no residual (rapier) leaves that cell empty.
+            if column == "residual" && summary.solver.tolerance.is_none() && row[k].is_empty() {
+                continue;
+            }
             let value: f64 = row[k].parse().unwrap_or(f64::NAN);
             assert!(value.is_finite(), "{name}: {column} = {}", row[k]);
         }
