@@ -20,9 +20,11 @@ pub struct LinearSettings {
     /// The same for the first Newton correction of each step, whose error the next
     /// Newton iteration removes (the forcing term of an inexact Newton method,
     /// Eisenstat & Walker 1996, SIAM J. Sci. Comput. 17, 16): every later correction,
-    /// the last among them, is solved to `krylov_tolerance`. Default 1e-6: τ is held
-    /// from the first iterate, so a looser solve moves the converged fields (by 2.5e-7
-    /// at 1e-3 on the cavity, 2e-10 at 1e-6: tests/newton_stop.rs).
+    /// the last among them, is solved to `krylov_tolerance`. Default 1e-10, as every
+    /// other: τ is held from the first iterate, so a looser solve moves the converged
+    /// fields (by 2.5e-7 at 1e-3 on the cavity, 2e-10 at 1e-6: tests/newton_stop.rs),
+    /// and at 1e-6 a resting bed's grains kept 5× the speed (1.2e-7 against 2.3e-8 m/s
+    /// at 2 s of settled_bed.toml).
     pub first_krylov_tolerance: f64,
     /// GMRES iterations (preconditioner solves) before the LU is refreshed. Default 10.
     pub max_krylov_iterations: usize,
@@ -38,7 +40,7 @@ impl Default for LinearSettings {
         LinearSettings {
             jacobian_reuse: true,
             krylov_tolerance: 1e-10,
-            first_krylov_tolerance: 1e-6,
+            first_krylov_tolerance: 1e-10,
             max_krylov_iterations: 10,
             factor_precision: FactorPrecision::Single,
             column_ordering: ColumnOrdering::default(),

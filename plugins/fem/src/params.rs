@@ -150,7 +150,7 @@ fn default_krylov_tolerance() -> f64 {
 }
 
 fn default_first_krylov_tolerance() -> f64 {
-    1e-6
+    1e-10
 }
 
 fn default_max_krylov_iterations() -> usize {

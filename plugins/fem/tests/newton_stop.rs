@@ -57,7 +57,7 @@ fn the_estimate_stops_earlier_at_the_same_fields() {
     );
 }
 
-/// The first correction of each step solved to 1e-6 (the default) against 1e-10, each
+/// The first correction of each step solved to 1e-6 against 1e-10 (the default), each
 /// against a reference converged to 1e-12: the next iterations, solved to 1e-10, remove
 /// the first one's error, and τ, held from the first iterate, moves by a millionth of
 /// the first correction, so the fields stay within 1e-9 of the reference (measured:
@@ -75,8 +75,8 @@ fn a_loose_first_correction_leaves_the_same_fields() {
         ("newton_error_estimate", false.into()),
         ("first_krylov_tolerance", 1e-10.into()),
     ]);
-    let mut tight = with(&[("first_krylov_tolerance", 1e-10.into())]);
-    let mut loose_first = with(&[]);
+    let mut tight = with(&[]);
+    let mut loose_first = with(&[("first_krylov_tolerance", 1e-6.into())]);
     let mut loose_all = with(&[("krylov_tolerance", 1e-3.into())]);
     let (mut fewer, mut more, mut worst_all) = (0, 0, 0.0f64);
     for step in 0..15 {
