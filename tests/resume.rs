@@ -3,8 +3,9 @@
 //! a fluid channel, a coupled box); a checkpoint of another case, another version, or a
 //! truncated one is refused with exit code 2 naming why.
 //!
-//! NSCD keeps its warm-start impulses and polish back-off in no checkpoint yet, nor does
-//! the FEM its reused LU: these cases turn both off (see docs/case-file.md).
+//! NSCD saves its warm-start impulses and polish back-off, so the dry cases run at its
+//! defaults. The FEM saves no reused LU yet: the fluid cases turn the reuse off, and the
+//! coupled one NSCD's state too (see docs/case-file.md).
 
 mod common;
 
@@ -86,8 +87,7 @@ fn resumed_equals_uninterrupted(
 
 #[test]
 fn the_box_pile_resumes_bit_for_bit() {
-    let mut sets = STATELESS_NSCD.to_vec();
-    sets.push("case.output_every=0.02");
+    let sets = ["case.output_every=0.02"];
     let parts = resumed_equals_uninterrupted("box_pile.toml", &sets, "0.02", "0.07", "0.12");
     let last = format!("grains_{:05}.vtu", 6);
     let frame = |dir: &Path| std::fs::read(dir.join(&last)).unwrap();
@@ -96,8 +96,7 @@ fn the_box_pile_resumes_bit_for_bit() {
 
 #[test]
 fn the_drum_resumes_bit_for_bit() {
-    let mut sets = STATELESS_NSCD.to_vec();
-    sets.extend(["case.output_every=0.02", "case.vtk=false"]);
+    let sets = ["case.output_every=0.02", "case.vtk=false"];
     resumed_equals_uninterrupted("rotating_drum.toml", &sets, "0.04", "0.05", "0.1");
 }
 

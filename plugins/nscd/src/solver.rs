@@ -18,6 +18,9 @@
 //! (`contact.nscd.sweeps`: or alternately top row first, symmetric Gauss–Seidel), which
 //! is deterministic and cache friendly.
 
+mod polishing;
+mod state;
+
 use sablier_framework::model::{Grains, perp};
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
@@ -332,79 +335,6 @@ impl Nscd {
         self.polished_solves
     }
 
-    fn record_polish(&mut self, solved: bool) {
-        self.polished_solves += solved as u64;
-        let interval = self.settings.polish_interval;
-        self.polish_wait = if solved {
-            interval
-        } else {
-            self.polish_wait
-                .saturating_mul(2)
-                .min(interval.saturating_mul(MAX_POLISH_BACKOFF))
-        };
-        self.steps_to_polish = if solved {
-            0
-        } else {
-            self.polish_wait / interval
-        };
-    }
-
-    /// Hands the current impulses to the active-set solve, and where its candidate fails
-    /// the verification and `newton` (a quiet step on which Gauss–Seidel has converged),
-    /// to the Newton solve; true if one of them solved the step. (Newton also on every
-    /// spent cap took the rejected share of `large_dt` from 41 % to 7 % and of the
-    /// resting pile from 27 % to 14 %, at 10× the wall time: its failed solves on
-    /// flowing beds cost up to 20 factorisations each.)
-    fn polish(&mut self, frictionless: bool, newton: bool) -> bool {
-        let (contacts, bodies) = (&self.set.contacts, &self.bodies);
-        if NewtonSolve::already_solved(contacts, bodies, self.settings.tolerance, frictionless) {
-            return self.verify(frictionless);
-        }
-        if self.newton_first && newton {
-            self.newton_first = self.newton_polish(frictionless);
-            return self.newton_first;
-        }
-        let candidate = self.active_set.solve(
-            &mut self.set.contacts,
-            &mut self.bodies,
-            &self.free_bodies,
-            self.settings.tolerance,
-            frictionless,
-        );
-        self.moved.fill(true);
-        if candidate && self.verify(frictionless) {
-            return true;
-        }
-        if candidate {
-            self.active_set
-                .restore(&mut self.set.contacts, &mut self.bodies, &self.free_bodies);
-            self.moved.fill(true);
-        }
-        self.newton_first = newton && self.newton_polish(frictionless);
-        self.newton_first
-    }
-
-    /// The globalised Newton solve (`newton.rs`) from Gauss–Seidel's impulses, where the
-    /// active-set solve has failed; true if it solved the step.
-    fn newton_polish(&mut self, frictionless: bool) -> bool {
-        let solved = self.newton.solve(
-            &mut self.active_set,
-            &mut self.set.contacts,
-            &mut self.bodies,
-            &self.free_bodies,
-            self.settings.tolerance,
-            frictionless,
-        );
-        self.moved.fill(true);
-        if solved && !self.verify(frictionless) {
-            self.active_set
-                .restore(&mut self.set.contacts, &mut self.bodies, &self.free_bodies);
-            self.moved.fill(true);
-            return false;
-        }
-        solved
-    }
-
     /// At an empty worklist: true if the solve has converged, otherwise the contacts to
     /// solve again are listed.
     fn converged_at_empty_worklist(&mut self, frictionless: bool) -> bool {
@@ -525,5 +455,13 @@ impl ContactSolver for Nscd {
 
     fn reject_step(&mut self) {
         self.warm.reject();
+    }
+
+    fn save_state(&self) -> Option<Vec<u8>> {
+        Some(self.encode_state())
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.decode_state(bytes)
     }
 }

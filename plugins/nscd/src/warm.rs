@@ -4,6 +4,8 @@
 //! start), scaled to the retry's dt: they hold what the attempt learnt of this step's
 //! impacts and active set.
 
+use sablier_framework::checkpoint::codec::{Decoded, Decoder, Encoder};
+
 use crate::contacts::ContactSet;
 use crate::grouping;
 
@@ -107,6 +109,80 @@ impl WarmStart {
                 contact.tangent_impulse = scale * kept.tangent_impulse;
             }
         }
+    }
+}
+
+impl Impulses {
+    fn encode(&self, e: &mut Encoder) {
+        e.u64(self.first.len() as u64);
+        for &first in &self.first {
+            e.u64(first as u64);
+        }
+        e.u64(self.kept.len() as u64);
+        for kept in &self.kept {
+            e.u64(kept.key);
+            e.f64(kept.normal_impulse);
+            e.f64(kept.tangent_impulse);
+        }
+        e.f64(self.dt);
+    }
+
+    fn decode(d: &mut Decoder) -> Decoded<Self> {
+        let count = d.u64()? as usize;
+        let first = (0..count)
+            .map(|_| d.u64().map(|x| x as u32))
+            .collect::<Decoded<Vec<u32>>>()?;
+        let count = d.u64()? as usize;
+        let kept = (0..count)
+            .map(|_| {
+                Ok(Kept {
+                    key: d.u64()?,
+                    normal_impulse: d.f64()?,
+                    tangent_impulse: d.f64()?,
+                })
+            })
+            .collect::<Decoded<Vec<Kept>>>()?;
+        let valid = first.windows(2).all(|w| w[0] <= w[1])
+            && first.last().is_none_or(|&end| end as usize == kept.len());
+        if !valid {
+            return Err("warm-start impulses: inconsistent grouping".into());
+        }
+        Ok(Impulses {
+            first,
+            kept,
+            order: Vec::new(),
+            dt: d.f64()?,
+        })
+    }
+}
+
+impl WarmStart {
+    /// Writes what the next solves start from, for a checkpoint.
+    pub fn encode(&self, e: &mut Encoder) {
+        self.start.encode(e);
+        self.pending.encode(e);
+        e.u64(match self.latest {
+            Latest::Unused => 0,
+            Latest::Accepted => 1,
+            Latest::Rejected => 2,
+        });
+        e.bool(self.retrying);
+    }
+
+    pub fn decode(d: &mut Decoder) -> Decoded<Self> {
+        let (start, pending) = (Impulses::decode(d)?, Impulses::decode(d)?);
+        let latest = match d.u64()? {
+            0 => Latest::Unused,
+            1 => Latest::Accepted,
+            2 => Latest::Rejected,
+            other => return Err(format!("warm start: unknown state {other}")),
+        };
+        Ok(WarmStart {
+            start,
+            pending,
+            latest,
+            retrying: d.bool()?,
+        })
     }
 }
 
