@@ -5,6 +5,7 @@
 
 use serde::Deserialize;
 
+use sablier_framework::check;
 use sablier_framework::config::plugin_params;
 use sablier_framework::model::{GrainSpec, WallMotion, WallShape};
 use sablier_framework::{InputError, Observation, Scenario, SceneBuilder, State, Vec2, WallSpec};
@@ -67,16 +68,6 @@ pub struct Hopper {
     last_output: (usize, f64),
 }
 
-fn positive(key: &str, value: f64) -> Result<(), InputError> {
-    match value > 0.0 && value.is_finite() {
-        true => Ok(()),
-        false => Err(InputError::at(
-            format!("scenario.{key}"),
-            format!("must be positive, got {value}"),
-        )),
-    }
-}
-
 pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
     let params: HopperParams = plugin_params("scenario", table)?;
     for (key, value) in [
@@ -86,7 +77,8 @@ pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
         ("radius", params.radius),
         ("density", params.density),
     ] {
-        positive(key, value)?;
+        // The framework's checks word every plugin's errors alike, naming the key.
+        check::positive(&format!("scenario.{key}"), value)?;
     }
     if params.outlet >= params.width {
         return Err(InputError::at(
@@ -100,9 +92,7 @@ pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
             "the hopper must hold at least one grain: rows ≥ 1 and width ≥ one diameter",
         ));
     }
-    if !(params.mu >= 0.0 && params.mu.is_finite()) {
-        return Err(InputError::at("scenario.mu", "must be non-negative"));
-    }
+    check::non_negative("scenario.mu", params.mu)?;
     Ok(Box::new(Hopper {
         params,
         last_output: (0, 0.0),

@@ -12,6 +12,7 @@
 use serde::Deserialize;
 
 use sablier_framework::broadphase::CellGrid;
+use sablier_framework::check::{self, Interval};
 use sablier_framework::config::plugin_params;
 use sablier_framework::registry::ContactSetup;
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver, InputError, Vec2};
@@ -42,24 +43,11 @@ fn default_relaxation() -> f64 {
 pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputError> {
     let params: JacobiParams = plugin_params(setup.section, setup.params)?;
     let tolerance = params.tolerance.unwrap_or(1e-4 * setup.min_radius);
-    if !(tolerance > 0.0 && tolerance.is_finite()) {
-        return Err(InputError::at(
-            format!("{}.tolerance", setup.section),
-            format!("must be a positive length (m), got {tolerance}"),
-        ));
-    }
-    if !(params.relaxation > 0.0 && params.relaxation <= 1.0) {
-        return Err(InputError::at(
-            format!("{}.relaxation", setup.section),
-            format!("must be in (0, 1], got {}", params.relaxation),
-        ));
-    }
-    if params.max_iterations == 0 {
-        return Err(InputError::at(
-            format!("{}.max_iterations", setup.section),
-            "must be at least 1",
-        ));
-    }
+    let key = |name: &str| format!("{}.{name}", setup.section);
+    check::positive(&key("tolerance"), tolerance)?;
+    let unit = Interval::open_closed(0.0, 1.0);
+    check::within(&key("relaxation"), params.relaxation, unit)?;
+    check::at_least(&key("max_iterations"), params.max_iterations, 1)?;
     Ok(Box::new(Jacobi {
         tolerance,
         params,

@@ -1,6 +1,7 @@
 //! Grain generation: hexagonal lattices and random sequential addition, deterministic
 //! for a given seed.
 
+use crate::check;
 use crate::config::{GenerateEntry, Packing};
 use crate::model::GrainSpec;
 use crate::rng::SplitMix64;
@@ -66,30 +67,16 @@ pub fn jitter(sites: &mut [Vec2], amplitude: f64, rng: &mut SplitMix64) {
 /// The grains of one `[[generate]]` entry; `key` is its path for errors.
 pub fn generate(entry: &GenerateEntry, key: &str) -> Result<Vec<GrainSpec>, InputError> {
     let err = |field: &str, m: String| InputError::at(format!("{key}.{field}"), m);
-    if !(entry.radius_mean > 0.0 && entry.radius_mean.is_finite()) {
-        return Err(err(
-            "radius_mean",
-            format!("must be positive, got {}", entry.radius_mean),
-        ));
-    }
+    let field = |name: &str| format!("{key}.{name}");
+    check::positive(&field("radius_mean"), entry.radius_mean)?;
     if !(entry.radius_std >= 0.0 && 3.0 * entry.radius_std < entry.radius_mean) {
         return Err(err(
             "radius_std",
             format!("must be in [0, radius_mean/3), got {}", entry.radius_std),
         ));
     }
-    if !(entry.density > 0.0 && entry.density.is_finite()) {
-        return Err(err(
-            "density",
-            format!("must be positive, got {}", entry.density),
-        ));
-    }
-    if entry.gap.is_nan() || entry.gap < 0.0 {
-        return Err(err(
-            "gap",
-            format!("must be non-negative, got {}", entry.gap),
-        ));
-    }
+    check::positive(&field("density"), entry.density)?;
+    check::non_negative(&field("gap"), entry.gap)?;
     let (min, max) = (Vec2::from(entry.min), Vec2::from(entry.max));
     if !(min.x < max.x && min.y < max.y) {
         return Err(err(

@@ -2,6 +2,7 @@
 //! coupled step, the run loop and its outputs. It depends on no plugin.
 
 pub mod broadphase;
+pub mod check;
 pub mod checkpoint;
 pub mod config;
 mod error;

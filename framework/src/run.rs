@@ -17,6 +17,11 @@ use crate::setup::Simulation;
 use crate::step::{StepWorkspace, step};
 use crate::{RunError, Vec2};
 
+mod columns;
+
+pub use columns::column_names;
+use columns::{FrameRow, SERIES, STEPS, StepRow, WALL};
+
 /// Where the run is, for a progress display.
 #[derive(Clone, Copy, Debug)]
 pub struct Progress {
@@ -51,34 +56,6 @@ struct Outputs {
     last_row: Vec<(String, Observation)>,
     names: Vec<String>,
     max_penetration: f64,
-}
-
-/// Column names of `series.csv` for this simulation.
-pub fn column_names(sim: &Simulation) -> Vec<String> {
-    let mut names: Vec<String> = [
-        "t",
-        "steps",
-        "dt",
-        "kinetic_energy",
-        "grains",
-        "grains_lost",
-        "max_penetration",
-        "contacts",
-        "iterations",
-        "residual",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    for wall in &sim.state.walls {
-        names.push(format!("wall.{}.fx", wall.name));
-        names.push(format!("wall.{}.fy", wall.name));
-    }
-    names.extend(sim.scenario.observable_names());
-    if let Some(fluid) = &sim.fluid {
-        names.extend(fluid.observable_names());
-    }
-    names
 }
 
 /// Runs `sim` to its end time, writing into `out_dir` (created if needed), which must be
@@ -141,7 +118,7 @@ pub fn run_in(
             true => Some(series(
                 &mut folder,
                 "steps.csv",
-                &step_columns(),
+                &columns::names(&STEPS).collect::<Vec<_>>(),
                 marks.steps_length,
             )?),
             false => None,
@@ -326,45 +303,19 @@ fn check_overlap(sim: &Simulation, outputs: &Outputs) -> Result<(), RunError> {
     Ok(())
 }
 
-fn step_columns() -> Vec<String> {
-    [
-        "t",
-        "dt",
-        "contacts",
-        "active_contacts",
-        "iterations",
-        "updates",
-        "residual",
-        "retries",
-    ]
-    .map(String::from)
-    .to_vec()
-}
-
 fn log_step(
     log: &mut SeriesWriter,
     sim: &Simulation,
     ws: &StepWorkspace,
     dt: f64,
 ) -> Result<(), RunError> {
-    let r = &ws.report;
-    let number = Observation::Number;
-    let row = [
-        number(sim.state.time),
-        number(dt),
-        number(r.contacts as f64),
-        number(r.active_contacts as f64),
-        number(r.iterations),
-        number(r.updates as f64),
-        measured(r.residual),
-        number(ws.retries as f64),
-    ];
+    let source = StepRow {
+        time: sim.state.time,
+        dt,
+        ws,
+    };
+    let row = STEPS.map(|column| (column.value)(&source));
     log.row(&row)
-}
-
-/// A residual's cell: empty where the solver measures none, never NaN.
-fn measured(residual: Option<f64>) -> Observation {
-    residual.map_or(Observation::Text(String::new()), Observation::Number)
 }
 
 fn accumulate(interval: &mut Interval, stats: &mut SolverStatistics, ws: &StepWorkspace, dt: f64) {
@@ -409,46 +360,24 @@ fn write_frame(
 ) -> Result<(), RunError> {
     let clock = Instant::now();
     let state = &sim.state;
-    let per_step = |sum: f64| {
-        if interval.steps > 0 {
-            sum / interval.steps as f64
-        } else {
-            0.0
-        }
-    };
-    let lost = state.grains.lost_count();
     outputs.max_penetration =
         crate::observe::max_penetration(state, &mut outputs.grid, &mut outputs.pairs);
-    let mut values: Vec<Observation> = [
-        state.time,
-        state.steps as f64,
-        if interval.steps > 0 {
-            interval.duration / interval.steps as f64
-        } else {
-            0.0
-        },
-        state.grains.kinetic_energy(),
-        (state.grains.len() - lost) as f64,
-        lost as f64,
-        outputs.max_penetration,
-        per_step(interval.contacts as f64),
-        per_step(interval.iterations),
-    ]
-    .into_iter()
-    .map(Observation::Number)
-    .collect();
-    // No step in the interval (the first row): no correction was made.
-    values.push(match interval.steps {
-        0 => Observation::Number(0.0),
-        _ => measured(interval.residual),
-    });
+    let source = FrameRow {
+        state,
+        interval,
+        max_penetration: outputs.max_penetration,
+    };
+    let mut values = Vec::with_capacity(outputs.names.len());
+    values.extend(SERIES.iter().map(|column| (column.value)(&source)));
     for k in 0..state.walls.len() {
         let force = match interval.wall_impulse.get(k) {
             Some(impulse) if interval.duration > 0.0 => impulse / interval.duration,
             _ => Vec2::zeros(),
         };
-        values.push(Observation::Number(force.x));
-        values.push(Observation::Number(force.y));
+        values.extend(
+            WALL.iter()
+                .map(|(_, axis)| Observation::Number(axis(force))),
+        );
     }
     sim.scenario.observe(state, &mut values);
     if let Some(fluid) = sim.fluid.as_mut() {

@@ -1,6 +1,7 @@
 //! From a case file to a ready state and plugins. Every check on the input happens here,
 //! before anything is written.
 
+use crate::check;
 use crate::config::{CaseFile, CaseSource, WallEntry, WallKind};
 use crate::generate::generate;
 use crate::model::{CircleSide, GrainSpec, Grains, Materials, Wall, WallMotion, WallShape};
@@ -106,18 +107,12 @@ fn plugin_name(
 }
 
 fn above_one(value: f64, key: &str) -> Result<f64, InputError> {
-    finite_above(value, 1.0, key, "must be a finite growth factor above 1")
-}
-
-fn positive(value: f64, key: &str) -> Result<f64, InputError> {
-    finite_above(value, 0.0, key, "must be positive and finite")
-}
-
-fn finite_above(value: f64, bound: f64, key: &str, rule: &str) -> Result<f64, InputError> {
-    if value > bound && value.is_finite() {
-        Ok(value)
-    } else {
-        Err(InputError::at(key, format!("{rule}, got {value}")))
+    match value > 1.0 && value.is_finite() {
+        true => Ok(value),
+        false => Err(InputError::at(
+            key,
+            format!("must be a finite growth factor above 1, got {value}"),
+        )),
     }
 }
 
@@ -135,7 +130,7 @@ fn fluid_dt(fluid_dt: Option<f64>, dt_max: f64) -> Result<f64, InputError> {
     let Some(fluid_dt) = fluid_dt else {
         return Ok(dt_max);
     };
-    let fluid_dt = positive(fluid_dt, "case.fluid_dt")?;
+    let fluid_dt = check::positive("case.fluid_dt", fluid_dt)?;
     if fluid_dt < dt_max {
         return Err(InputError::at(
             "case.fluid_dt",
@@ -155,10 +150,10 @@ fn assemble(
     let section = &case.case;
     let settings = RunSettings {
         name: section.name.clone(),
-        end_time: positive(section.end_time, "case.end_time")?,
-        dt_max: positive(section.dt_max, "case.dt_max")?,
+        end_time: check::positive("case.end_time", section.end_time)?,
+        dt_max: check::positive("case.dt_max", section.dt_max)?,
         fluid_dt: fluid_dt(section.fluid_dt, section.dt_max)?,
-        output_every: positive(section.output_every, "case.output_every")?,
+        output_every: check::positive("case.output_every", section.output_every)?,
         max_step_retries: section.max_step_retries,
         retry_dt_growth: section
             .retry_dt_growth
@@ -168,7 +163,7 @@ fn assemble(
         step_log: section.step_log,
         checkpoint_every: section
             .checkpoint_every
-            .map(|every| positive(every, "case.checkpoint_every"))
+            .map(|every| check::positive("case.checkpoint_every", every))
             .transpose()?,
         case_hash: 0,
         text_hash: 0,
@@ -249,12 +244,7 @@ fn assemble(
         let (a, b) = pair
             .split_once('/')
             .ok_or_else(|| InputError::at(&key, "a pair is written \"material/material\""))?;
-        if !(*mu >= 0.0 && mu.is_finite()) {
-            return Err(InputError::at(
-                &key,
-                format!("μ must be non-negative, got {mu}"),
-            ));
-        }
+        check::non_negative(&key, *mu)?;
         materials.set_friction(a.trim(), b.trim(), *mu);
     }
     validate_scene(&grain_specs, &walls, &domain)?;
@@ -275,7 +265,7 @@ fn assemble(
     check_friction_pairs(&grains, &walls, &materials)?;
     let min_radius = grains.min_radius().unwrap_or(1.0);
     let alert_distance = match section.alert_distance {
-        Some(a) => positive(a, "case.alert_distance")?,
+        Some(a) => check::positive("case.alert_distance", a)?,
         None => min_radius,
     };
     let state = State {
@@ -464,7 +454,7 @@ fn wall_spec(w: &WallEntry, key: &str) -> Result<WallSpec, InputError> {
             let radius = w.radius.ok_or_else(|| {
                 InputError::at(format!("{key}.radius"), "missing for a circle wall")
             })?;
-            positive(radius, &format!("{key}.radius"))?;
+            check::positive(&format!("{key}.radius"), radius)?;
             let side = w.side.unwrap_or(CircleSide::Inside);
             WallShape::Circle {
                 centre,

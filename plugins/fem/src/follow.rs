@@ -51,9 +51,7 @@ impl MeshFollower {
                 "must not exceed fluid.remesh.coarse",
             ));
         }
-        if spec.every == 0 {
-            return Err(InputError::at("fluid.remesh.every", "must be at least 1"));
-        }
+        sablier_framework::check::at_least("fluid.remesh.every", spec.every, 1)?;
         let quadtree = match spec.mesher.as_str() {
             "quadtree" => true,
             "delaunay" => false,

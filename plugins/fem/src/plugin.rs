@@ -1,5 +1,6 @@
 //! `fluid.solver = "fem"`: the case-file side of the solver and the `FluidSolver` trait.
 
+use sablier_framework::check::{self, Interval};
 use sablier_framework::config::plugin_params;
 use sablier_framework::fingerprint::Fingerprint;
 use sablier_framework::registry::FluidSetup;
@@ -157,14 +158,11 @@ fn coupling_settings(params: &FemParams) -> Result<CouplingSettings, InputError>
         }
     };
     let in_unit = |value: f64, key: &str| {
-        if value > 0.0 && value <= 1.0 {
-            Ok(value)
-        } else {
-            Err(InputError::at(
-                format!("{SECTION}.{key}"),
-                format!("must be in (0, 1], got {value}"),
-            ))
-        }
+        check::within(
+            &format!("{SECTION}.{key}"),
+            value,
+            Interval::open_closed(0.0, 1.0),
+        )
     };
     Ok(CouplingSettings {
         mode,
@@ -176,14 +174,7 @@ fn coupling_settings(params: &FemParams) -> Result<CouplingSettings, InputError>
 
 /// `value`, or an error at `fluid.KEY` unless it is positive and finite.
 pub(crate) fn positive(value: f64, key: &str) -> Result<f64, InputError> {
-    if value > 0.0 && value.is_finite() {
-        Ok(value)
-    } else {
-        Err(InputError::at(
-            format!("{SECTION}.{key}"),
-            format!("must be positive and finite, got {value}"),
-        ))
-    }
+    check::positive(&format!("{SECTION}.{key}"), value)
 }
 
 impl FemFluid {
@@ -203,12 +194,7 @@ impl FemFluid {
         let density = positive(params.density, "density")?;
         let viscosity = positive(params.viscosity, "viscosity")?;
         let newton_tolerance = positive(params.newton_tolerance, "newton_tolerance")?;
-        if params.newton_iterations == 0 {
-            return Err(InputError::at(
-                "fluid.newton_iterations",
-                "must be at least 1",
-            ));
-        }
+        check::at_least("fluid.newton_iterations", params.newton_iterations, 1)?;
         let mesh = sablier_mesh::mesh_from_table(&params.mesh, "fluid.mesh", case_dir)?;
         let conditions = resolve(&mesh, &params.boundaries, SECTION)?;
         let porosity = porosity_field(&params.porosity, mesh.nodes())?;
@@ -278,12 +264,7 @@ fn linear_settings(params: &FemParams) -> Result<LinearSettings, InputError> {
         (params.krylov_tolerance, "krylov_tolerance"),
         (params.first_krylov_tolerance, "first_krylov_tolerance"),
     ] {
-        if !(tolerance > 0.0 && tolerance < 1.0) {
-            return Err(InputError::at(
-                format!("fluid.{key}"),
-                format!("must be in (0, 1), got {tolerance}"),
-            ));
-        }
+        check::within(&format!("fluid.{key}"), tolerance, Interval::open(0.0, 1.0))?;
     }
     let cap = params.max_krylov_iterations;
     if !(1..=1000).contains(&cap) {

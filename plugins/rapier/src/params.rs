@@ -4,6 +4,7 @@
 use serde::Deserialize;
 
 use sablier_framework::InputError;
+use sablier_framework::check::{self, Interval};
 
 /// Parameters as written in the case file.
 #[derive(Clone, Debug, Deserialize)]
@@ -78,53 +79,28 @@ pub struct RapierSettings {
     pub warmstart_coefficient: f64,
 }
 
-fn check(ok: bool, section: &str, key: &str, message: String) -> Result<(), InputError> {
-    match ok {
-        true => Ok(()),
-        false => Err(InputError::at(format!("{section}.{key}"), message)),
-    }
-}
-
-fn positive(value: f64, section: &str, key: &str) -> Result<(), InputError> {
-    check(
-        value > 0.0 && value.is_finite(),
-        section,
-        key,
-        format!("must be positive and finite, got {value}"),
-    )
-}
-
 impl RapierParams {
     /// Checks every value; `section` is `contact.rapier`, for the error's key.
     pub fn resolve(&self, section: &str, min_radius: f64) -> Result<RapierSettings, InputError> {
-        for (value, key) in [(self.substeps, "substeps"), (self.iterations, "iterations")] {
-            check(value >= 1, section, key, "must be at least 1".into())?;
+        let key = |name: &str| format!("{section}.{name}");
+        for (value, name) in [(self.substeps, "substeps"), (self.iterations, "iterations")] {
+            check::at_least(&key(name), value, 1)?;
         }
-        positive(self.natural_frequency, section, "natural_frequency")?;
-        check(
-            self.damping_ratio >= 0.0 && self.damping_ratio.is_finite(),
-            section,
-            "damping_ratio",
-            format!(
-                "must be non-negative and finite, got {}",
-                self.damping_ratio
-            ),
-        )?;
+        check::positive(&key("natural_frequency"), self.natural_frequency)?;
+        check::non_negative(&key("damping_ratio"), self.damping_ratio)?;
         let length_unit = self.length_unit.unwrap_or(min_radius);
-        positive(length_unit, section, "length_unit")?;
-        positive(
+        check::positive(&key("length_unit"), length_unit)?;
+        check::positive(
+            &key("normalized_max_corrective_velocity"),
             self.normalized_max_corrective_velocity,
-            section,
-            "normalized_max_corrective_velocity",
         )?;
         if let Some(d) = self.prediction_distance {
-            positive(d, section, "prediction_distance")?;
+            check::positive(&key("prediction_distance"), d)?;
         }
-        check(
-            (0.0..=1.0).contains(&self.warmstart_coefficient),
-            section,
-            "warmstart_coefficient",
-            format!("must be in [0, 1], got {}", self.warmstart_coefficient),
+        check::within(
+            &key("warmstart_coefficient"),
+            self.warmstart_coefficient,
+            Interval::closed(0.0, 1.0),
         )?;
         Ok(RapierSettings {
             substeps: self.substeps,

@@ -15,6 +15,7 @@ use std::f64::consts::PI;
 
 use serde::Deserialize;
 
+use sablier_framework::check;
 use sablier_framework::config::plugin_params;
 use sablier_framework::model::GrainSpec;
 use sablier_framework::rng::SplitMix64;
@@ -54,19 +55,9 @@ pub struct Cloud {
 
 pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
     let params: CloudParams = plugin_params("scenario", table)?;
-    let positive = |value: f64, key: &str| {
-        if value > 0.0 && value.is_finite() {
-            Ok(())
-        } else {
-            Err(InputError::at(
-                format!("scenario.{key}"),
-                format!("must be positive and finite, got {value}"),
-            ))
-        }
-    };
-    positive(params.radius, "radius")?;
-    positive(params.grain_radius, "grain_radius")?;
-    positive(params.density, "density")?;
+    check::positive("scenario.radius", params.radius)?;
+    check::positive("scenario.grain_radius", params.grain_radius)?;
+    check::positive("scenario.density", params.density)?;
     if !(params.solid_fraction > 0.0 && params.solid_fraction <= 0.5) {
         return Err(InputError::at(
             "scenario.solid_fraction",

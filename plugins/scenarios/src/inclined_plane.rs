@@ -4,6 +4,7 @@
 
 use serde::Deserialize;
 
+use sablier_framework::check::{self, Interval};
 use sablier_framework::config::plugin_params;
 use sablier_framework::model::{GrainSpec, WallMotion, WallShape};
 use sablier_framework::{
@@ -60,21 +61,10 @@ pub struct InclinedPlane {
 
 pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
     let params: InclinedPlaneParams = plugin_params("scenario", table)?;
-    if !(params.angle_degrees >= 0.0 && params.angle_degrees < 90.0) {
-        return Err(InputError::at(
-            "scenario.angle_degrees",
-            format!("must be in [0, 90), got {}", params.angle_degrees),
-        ));
-    }
-    if !(params.mu >= 0.0 && params.mu.is_finite()) {
-        return Err(InputError::at(
-            "scenario.mu",
-            format!("must be non-negative, got {}", params.mu),
-        ));
-    }
-    if params.length.is_nan() || params.length <= 0.0 {
-        return Err(InputError::at("scenario.length", "must be positive"));
-    }
+    let angles = Interval::closed_open(0.0, 90.0);
+    check::within("scenario.angle_degrees", params.angle_degrees, angles)?;
+    check::non_negative("scenario.mu", params.mu)?;
+    check::positive("scenario.length", params.length)?;
     Ok(Box::new(InclinedPlane {
         params,
         gravity: 0.0,

@@ -4,6 +4,7 @@
 use serde::Deserialize;
 
 use sablier_framework::InputError;
+use sablier_framework::check::{self, Interval};
 
 /// `[scenario]` with `kind = "obstacle-channel"`. The channel spans x ∈ [−w/2, w/2],
 /// y ∈ [−h/2, h/2]; the obstacle sits at the origin; the stream moves down (−y).
@@ -104,13 +105,6 @@ fn at(key: &str, message: String) -> InputError {
     InputError::at(format!("scenario.{key}"), message)
 }
 
-fn positive(value: f64, key: &str) -> Result<(), InputError> {
-    match value > 0.0 && value.is_finite() {
-        true => Ok(()),
-        false => Err(at(key, format!("must be positive and finite, got {value}"))),
-    }
-}
-
 impl ChannelParams {
     pub fn inject_speed(&self) -> f64 {
         self.inject_speed.unwrap_or(2.0 * self.speed)
@@ -145,7 +139,7 @@ impl ChannelParams {
             (self.speed, "speed"),
             (self.upstream_length(), "upstream_length"),
         ] {
-            positive(value, key)?;
+            check::positive(&format!("scenario.{key}"), value)?;
         }
         let v = self.inject_speed();
         if !(v > self.speed && v.is_finite()) {
@@ -154,29 +148,12 @@ impl ChannelParams {
                 format!("must exceed speed ({}), got {v}", self.speed),
             ));
         }
-        for (mu, key) in [
-            (self.mu_grain, "mu_grain"),
-            (self.mu_obstacle, "mu_obstacle"),
-        ] {
-            if !(mu >= 0.0 && mu.is_finite()) {
-                return Err(at(key, format!("must be non-negative, got {mu}")));
-            }
-        }
-        if !(self.gap >= 0.0 && self.gap < 1.0) {
-            return Err(at("gap", format!("must be in [0, 1), got {}", self.gap)));
-        }
-        if !(self.settle_time >= 0.0 && self.settle_time.is_finite()) {
-            let message = format!("must be non-negative, got {}", self.settle_time);
-            return Err(at("settle_time", message));
-        }
-        if self.count == 0 || self.inject_attempts == 0 {
-            let key = if self.count == 0 {
-                "count"
-            } else {
-                "inject_attempts"
-            };
-            return Err(at(key, "must be at least 1".into()));
-        }
+        check::non_negative("scenario.mu_grain", self.mu_grain)?;
+        check::non_negative("scenario.mu_obstacle", self.mu_obstacle)?;
+        check::within("scenario.gap", self.gap, Interval::closed_open(0.0, 1.0))?;
+        check::non_negative("scenario.settle_time", self.settle_time)?;
+        check::at_least("scenario.count", self.count, 1)?;
+        check::at_least("scenario.inject_attempts", self.inject_attempts, 1)?;
         if self.width < 2.0 * self.obstacle_radius + 4.0 * self.grain_radius {
             return Err(at(
                 "width",

@@ -8,6 +8,7 @@ use sablier_framework::checkpoint::codec::{Decoder, Encoder};
 
 use serde::Deserialize;
 
+use sablier_framework::check::{self, Interval};
 use sablier_framework::config::plugin_params;
 use sablier_framework::generate::{MAX_GRAINS, hex_lattice, jitter, lattice_candidates};
 use sablier_framework::model::{CircleSide, GrainSpec, WallMotion, WallShape};
@@ -93,7 +94,7 @@ pub struct Drum {
     meter: RegimeMeter,
 }
 
-fn check(ok: bool, key: &str, message: String) -> Result<(), InputError> {
+fn require(ok: bool, key: &str, message: String) -> Result<(), InputError> {
     if ok {
         Ok(())
     } else {
@@ -103,54 +104,29 @@ fn check(ok: bool, key: &str, message: String) -> Result<(), InputError> {
 
 pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
     let p: DrumParams = plugin_params("scenario", table)?;
-    check(
-        p.radius > 0.0 && p.radius.is_finite(),
-        "radius",
-        format!("must be positive, got {}", p.radius),
-    )?;
-    check(
-        p.fill > 0.0 && p.fill < 1.0,
-        "fill",
-        format!("must be in (0, 1), got {}", p.fill),
-    )?;
-    check(
+    check::positive("scenario.radius", p.radius)?;
+    check::within("scenario.fill", p.fill, Interval::open(0.0, 1.0))?;
+    require(
         p.grain_radius > 0.0 && p.grain_radius < 0.1 * p.radius,
         "grain_radius",
         format!("must be positive and below R/10, got {}", p.grain_radius),
     )?;
-    check(
+    require(
         p.grain_radius_std >= 0.0 && 3.0 * p.grain_radius_std < p.grain_radius,
         "grain_radius_std",
         format!("must be in [0, grain_radius/3), got {}", p.grain_radius_std),
     )?;
-    check(
-        p.density > 0.0 && p.density.is_finite(),
-        "density",
-        format!("must be positive, got {}", p.density),
-    )?;
-    for (key, mu) in [("mu_grain", p.mu_grain), ("mu_wall", p.mu_wall)] {
-        check(
-            mu >= 0.0 && mu.is_finite(),
-            key,
-            format!("friction must be finite and non-negative, got {mu}"),
-        )?;
-    }
-    check(
-        p.corotation_tolerance > 0.0,
-        "corotation_tolerance",
-        "must be positive".into(),
-    )?;
-    check(
+    check::positive("scenario.density", p.density)?;
+    check::non_negative("scenario.mu_grain", p.mu_grain)?;
+    check::non_negative("scenario.mu_wall", p.mu_wall)?;
+    check::positive("scenario.corotation_tolerance", p.corotation_tolerance)?;
+    require(
         p.froude.is_some() != p.angular_velocity.is_some(),
         "froude",
         "give exactly one of `froude` and `angular_velocity`".into(),
     )?;
     if let Some(fr) = p.froude {
-        check(
-            fr >= 0.0 && fr.is_finite(),
-            "froude",
-            format!("must be non-negative, got {fr}"),
-        )?;
+        check::non_negative("scenario.froude", fr)?;
     }
     Ok(Box::new(Drum {
         params: p,
