@@ -3,9 +3,9 @@
 //! a fluid channel, a coupled box); a checkpoint of another case, another version, or a
 //! truncated one is refused with exit code 2 naming why.
 //!
-//! NSCD saves its warm-start impulses and polish back-off, so the dry cases run at its
-//! defaults. The FEM saves no reused LU yet: the fluid cases turn the reuse off, and the
-//! coupled one NSCD's state too (see docs/case-file.md).
+//! Every case runs at its defaults: NSCD saves its warm-start impulses and polish
+//! back-off, the FEM its fields, its last Newton correction, the matrix its reused LU
+//! was factorised from and, remeshed, its mesh.
 
 mod common;
 
@@ -13,11 +13,6 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use common::{case, scratch};
-
-const STATELESS_NSCD: [&str; 2] = [
-    "contact.nscd.warm_start=false",
-    "contact.nscd.polish=\"off\"",
-];
 
 pub fn sablier(case_file: &str, folder: (&str, &Path), sets: &[&str]) -> Output {
     let mut command = Command::new(env!("CARGO_BIN_EXE_sablier"));
@@ -49,15 +44,16 @@ fn hash(out: &Path) -> String {
 }
 
 /// Runs `case_file` to `end` in one go, and to `stop` then resumed to `end`, with
-/// checkpoints every `every`; asserts the same series, frames and state hash.
+/// checkpoints every `every`; asserts the same series, frames and state hash. The runs
+/// go into `resume_LABEL_whole` and `resume_LABEL_parts`.
 fn resumed_equals_uninterrupted(
+    label: &str,
     case_file: &str,
     sets: &[&str],
     every: &str,
     stop: &str,
     end: &str,
 ) -> PathBuf {
-    let label = case_file.trim_end_matches(".toml");
     let checkpoint = format!("case.checkpoint_every={every}");
     let with = |end: &str| {
         let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -88,7 +84,8 @@ fn resumed_equals_uninterrupted(
 #[test]
 fn the_box_pile_resumes_bit_for_bit() {
     let sets = ["case.output_every=0.02"];
-    let parts = resumed_equals_uninterrupted("box_pile.toml", &sets, "0.02", "0.07", "0.12");
+    let parts =
+        resumed_equals_uninterrupted("box_pile", "box_pile.toml", &sets, "0.02", "0.07", "0.12");
     let last = format!("grains_{:05}.vtu", 6);
     let frame = |dir: &Path| std::fs::read(dir.join(&last)).unwrap();
     assert!(frame(&parts) == frame(&parts.with_file_name("resume_box_pile_whole")));
@@ -97,26 +94,43 @@ fn the_box_pile_resumes_bit_for_bit() {
 #[test]
 fn the_drum_resumes_bit_for_bit() {
     let sets = ["case.output_every=0.02", "case.vtk=false"];
-    resumed_equals_uninterrupted("rotating_drum.toml", &sets, "0.04", "0.05", "0.1");
+    resumed_equals_uninterrupted("drum", "rotating_drum.toml", &sets, "0.04", "0.05", "0.1");
 }
 
+/// At the defaults: the LU held for Jacobian reuse (saved as the matrix it came from)
+/// and the last correction GMRES starts from carry over.
 #[test]
 fn a_fluid_channel_resumes_bit_for_bit() {
+    resumed_equals_uninterrupted("channel", "porous_channel.toml", &[], "1.0", "1.5", "3.0");
+}
+
+/// At the defaults, NSCD's and the fluid's state both saved.
+#[test]
+fn a_coupled_box_resumes_bit_for_bit() {
+    let sets = ["case.vtk=true"];
     resumed_equals_uninterrupted(
-        "porous_channel.toml",
-        &["fluid.jacobian_reuse=false"],
-        "1.0",
-        "1.5",
-        "3.0",
+        "coupled",
+        "hindered_box.toml",
+        &sets,
+        "2e-3",
+        "4.5e-3",
+        "8e-3",
     );
 }
 
+/// Remeshed every third fluid step (1 ms each): the remeshes at 3 and 6 ms bracket the
+/// checkpoint at 4 ms, whose mesh is the one made at 3 ms.
 #[test]
-#[ignore = "not yet: the resumed coupled box differs from the first fluid step after the checkpoint (state in fem's GrainCoupling not saved)"]
-fn a_coupled_box_resumes_bit_for_bit() {
-    let mut sets = STATELESS_NSCD.to_vec();
-    sets.extend(["fluid.jacobian_reuse=false", "case.vtk=true"]);
-    resumed_equals_uninterrupted("hindered_box.toml", &sets, "2e-3", "4.5e-3", "8e-3");
+fn a_remeshed_coupled_box_resumes_bit_for_bit() {
+    let sets = [
+        "fluid.remesh.every=3",
+        "fluid.remesh.band=4e-3",
+        "fluid.remesh.fine=2e-3",
+        "fluid.remesh.coarse=4e-3",
+        "case.vtk=true",
+    ];
+    let (label, case) = ("remeshed", "hindered_box.toml");
+    resumed_equals_uninterrupted(label, case, &sets, "2e-3", "4.5e-3", "8e-3");
 }
 
 #[test]

@@ -23,7 +23,7 @@ use crate::{InputError, RunError};
 pub const FILE: &str = "checkpoint.bin";
 const MAGIC: &[u8; 12] = b"SABLIER-CKPT";
 /// Bumped whenever the payload's layout changes: an older file is refused, not misread.
-pub const VERSION: u64 = 2;
+pub const VERSION: u64 = 3;
 
 /// Where the outputs were at the checkpoint.
 #[derive(Clone, Debug, Default)]

@@ -220,6 +220,23 @@ impl SparseLu {
         self.factorised
     }
 
+    /// The factors held: their precision and the matrix values they were computed from
+    /// (f32 ones widened to f64, exactly), so that a resumed run factorises the same
+    /// matrix again and holds the same factors (`crate::checkpoint`).
+    pub fn held(&self) -> Option<(FactorPrecision, Vec<f64>)> {
+        let precision = self.factorised?;
+        let values = match precision {
+            FactorPrecision::Double => self.double.values.clone(),
+            FactorPrecision::Single => self.single.values.iter().map(|&v| v as f64).collect(),
+        };
+        Some((precision, values))
+    }
+
+    /// Drops the factors held (a resumed run that saved none).
+    pub fn forget(&mut self) {
+        self.factorised = None;
+    }
+
     /// x ← (LU)⁻¹ x.
     pub fn solve_in_place(&mut self, x: &mut [f64], par: Par) {
         match self.factorised.expect("solve before a factorisation") {

@@ -28,15 +28,15 @@ const SECTION: &str = "fluid";
 /// The FEM solver as the framework sees it.
 pub struct FemFluid {
     pub solver: FemSolver,
-    probes: Vec<Probe>,
+    pub(crate) probes: Vec<Probe>,
     /// Where the probes are, to find them again on a new mesh.
-    probe_points: Vec<Vec2>,
+    pub(crate) probe_points: Vec<Vec2>,
     /// The grains' coupling; `None` for a fluid without grains.
     pub grains: Option<GrainCoupling>,
     /// `[fluid.remesh]`: a mesh that follows the grains; `None`: a fixed mesh.
-    follower: Option<MeshFollower>,
+    pub(crate) follower: Option<MeshFollower>,
     /// Fluid steps taken.
-    steps: u64,
+    pub(crate) steps: u64,
     /// The solver's timers over the run; projection and drag come from `grains`.
     times: FluidTimes,
 }
@@ -89,7 +89,7 @@ pub fn build(setup: FluidSetup<'_>) -> Result<Box<dyn FluidSolver>, InputError> 
 }
 
 /// The probes on the solver's current mesh.
-fn relocate(solver: &FemSolver, points: &[Vec2]) -> Result<Vec<Probe>, RunError> {
+pub(crate) fn relocate(solver: &FemSolver, points: &[Vec2]) -> Result<Vec<Probe>, RunError> {
     let grid = TriangleGrid::new(solver.mesh.nodes(), solver.mesh.triangles());
     points
         .iter()
@@ -449,16 +449,12 @@ impl FluidSolver for FemFluid {
         crate::checkpoint::fingerprint(&self.solver, hash);
     }
 
-    /// A remeshed fluid's mesh is not saved yet: it keeps no checkpoint state.
     fn save_state(&self) -> Option<Vec<u8>> {
-        self.follower
-            .is_none()
-            .then(|| crate::checkpoint::save(&self.solver, self.steps))
+        Some(crate::checkpoint::save(self))
     }
 
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
-        self.steps = crate::checkpoint::load(&mut self.solver, bytes)?;
-        Ok(())
+        crate::checkpoint::load(self, bytes)
     }
 
     fn frame(&self) -> Option<FluidFrame<'_>> {

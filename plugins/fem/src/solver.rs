@@ -90,7 +90,7 @@ pub enum LuThreads {
 }
 
 impl LuThreads {
-    fn par(self) -> Par {
+    pub(crate) fn par(self) -> Par {
         match self {
             LuThreads::Global => faer::get_global_parallelism(),
             LuThreads::Sequential => Par::Seq,
@@ -105,7 +105,7 @@ pub struct FemSolver {
     pub constants: FluidConstants,
     pub newton: NewtonSettings,
     pub fields: Fields,
-    pattern: Pattern,
+    pub(crate) pattern: Pattern,
     pub lu_threads: LuThreads,
     /// LU, GMRES and their workspace, kept between solves: no allocation per Newton
     /// iteration.
@@ -113,11 +113,12 @@ pub struct FemSolver {
     matrix: SparseColMat<usize, f64>,
     system: System,
     previous_velocity: Vec<Vec2>,
-    previous_porosity: Vec<f64>,
-    correction: Vec<f64>,
+    pub(crate) previous_porosity: Vec<f64>,
+    /// The last Newton correction: GMRES's first guess for the next (`krylov.rs`).
+    pub(crate) correction: Vec<f64>,
     pub last: StepReport,
     /// dt of the last step (0 before the first).
-    last_dt: f64,
+    pub(crate) last_dt: f64,
     /// The fields and porosity of the last `save`.
     saved: Option<(Fields, Vec<f64>)>,
     /// Wall time of this solver's symbolic LU analysis (s).
