@@ -45,7 +45,8 @@ fn hash(out: &Path) -> String {
 
 /// Runs `case_file` to `end` in one go, and to `stop` then resumed to `end`, with
 /// checkpoints every `every`; asserts the same series, frames and state hash. The runs
-/// go into `resume_LABEL_whole` and `resume_LABEL_parts`.
+/// go into `resume_LABEL_whole` and `resume_LABEL_parts`; returns the latter and the
+/// stderr of the first part and of the resumed one.
 fn resumed_equals_uninterrupted(
     label: &str,
     case_file: &str,
@@ -53,7 +54,7 @@ fn resumed_equals_uninterrupted(
     every: &str,
     stop: &str,
     end: &str,
-) -> PathBuf {
+) -> (PathBuf, [String; 2]) {
     let checkpoint = format!("case.checkpoint_every={every}");
     let with = |end: &str| {
         let mut all: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
@@ -63,9 +64,11 @@ fn resumed_equals_uninterrupted(
     let whole = scratch(&format!("resume_{label}_whole"));
     ok(&sablier(case_file, ("--out", &whole), &refs(&with(end))));
     let parts = scratch(&format!("resume_{label}_parts"));
-    ok(&sablier(case_file, ("--out", &parts), &refs(&with(stop))));
+    let first = sablier(case_file, ("--out", &parts), &refs(&with(stop)));
+    ok(&first);
     assert!(parts.join("checkpoint.bin").is_file());
-    ok(&sablier(case_file, ("--resume", &parts), &refs(&with(end))));
+    let resumed = sablier(case_file, ("--resume", &parts), &refs(&with(end)));
+    ok(&resumed);
     let read = |dir: &Path, name: &str| std::fs::read(dir.join(name)).unwrap_or_default();
     assert!(
         read(&whole, "series.csv") == read(&parts, "series.csv"),
@@ -78,13 +81,14 @@ fn resumed_equals_uninterrupted(
         );
     }
     assert_eq!(hash(&whole), hash(&parts), "{label}: final states differ");
-    parts
+    let stderr = |o: &Output| String::from_utf8_lossy(&o.stderr).into_owned();
+    (parts, [stderr(&first), stderr(&resumed)])
 }
 
 #[test]
 fn the_box_pile_resumes_bit_for_bit() {
     let sets = ["case.output_every=0.02"];
-    let parts =
+    let (parts, _) =
         resumed_equals_uninterrupted("box_pile", "box_pile.toml", &sets, "0.02", "0.07", "0.12");
     let last = format!("grains_{:05}.vtu", 6);
     let frame = |dir: &Path| std::fs::read(dir.join(&last)).unwrap();
@@ -104,18 +108,17 @@ fn a_fluid_channel_resumes_bit_for_bit() {
     resumed_equals_uninterrupted("channel", "porous_channel.toml", &[], "1.0", "1.5", "3.0");
 }
 
-/// At the defaults, NSCD's and the fluid's state both saved.
+/// At the defaults, NSCD's and the fluid's state both saved. The drag law warns once per
+/// run that it is used outside its fitted range: the resumed part does not warn again.
 #[test]
 fn a_coupled_box_resumes_bit_for_bit() {
     let sets = ["case.vtk=true"];
-    resumed_equals_uninterrupted(
-        "coupled",
-        "hindered_box.toml",
-        &sets,
-        "2e-3",
-        "4.5e-3",
-        "8e-3",
-    );
+    let case = "hindered_box.toml";
+    let (_, [first, resumed]) =
+        resumed_equals_uninterrupted("coupled", case, &sets, "2e-3", "4.5e-3", "8e-3");
+    let warning = "drag law used outside its range";
+    assert!(first.contains(warning), "{first}");
+    assert!(!resumed.contains(warning), "{resumed}");
 }
 
 /// Remeshed every third fluid step (1 ms each): the remeshes at 3 and 6 ms bracket the

@@ -5,7 +5,7 @@
 //! Layout of [`save`]'s blob: the fluid step count; with `[fluid.remesh]` the current
 //! mesh (`mesh.rs`); the solver's carried state (`solver.rs`: fields, the last
 //! correction GMRES starts from, the matrix the reused LU was factorised from); with
-//! grains, the coupling's carried state (`GrainCoupling::encode`).
+//! grains, whether the drag law's range warning was given (`GrainCoupling::encode`).
 
 mod mesh;
 mod solver;

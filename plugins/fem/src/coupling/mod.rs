@@ -388,29 +388,15 @@ fn stage(message: String) -> RunError {
 
 impl GrainCoupling {
     /// What carries over from one fluid step to the next besides what `prepare` makes
-    /// anew from the grains: the range warning given, and the last step's dry grains and
-    /// means (`observe`), for a checkpoint.
+    /// anew from the grains at every step (the dry grains and means `observe` reads
+    /// among it): whether the drag law's range warning was given, so that a resumed run
+    /// does not give it again.
     pub(crate) fn encode(&self, e: &mut Encoder) {
         e.bool(self.warned);
-        e.u64(self.dry_grains as u64);
-        let m = &self.means;
-        e.u64(m.count as u64);
-        e.f64s(&[m.porosity, m.slip_speed, m.slip_y]);
     }
 
     pub(crate) fn decode(&mut self, d: &mut Decoder) -> Decoded<()> {
         self.warned = d.bool()?;
-        self.dry_grains = d.u64()? as usize;
-        let count = d.u64()? as usize;
-        let [porosity, slip_speed, slip_y] = d.f64s()?[..] else {
-            return Err("its grain coupling's means are damaged".into());
-        };
-        self.means = GrainMeans {
-            count,
-            porosity,
-            slip_speed,
-            slip_y,
-        };
         Ok(())
     }
 }
