@@ -168,6 +168,10 @@ fn a_checkpoint_of_another_case_version_or_length_is_refused() {
     other_version[12] = 7;
     std::fs::write(&file, &other_version).unwrap();
     refused(&sets, "format version 7");
+    // Version 2 held no reused LU, Newton correction or remeshed mesh.
+    other_version[12] = 2;
+    std::fs::write(&file, &other_version).unwrap();
+    refused(&sets, "format version 2,");
     for length in [5, 40, good.len() / 2, good.len() - 1] {
         std::fs::write(&file, &good[..length]).unwrap();
         refused(&sets, "truncated");
