@@ -10,10 +10,12 @@
 mod mesh;
 mod solver;
 
+use sablier_framework::Vec2;
 use sablier_framework::checkpoint::codec::{Decoder, Encoder};
 use sablier_framework::fingerprint::Fingerprint;
 
 use crate::FemSolver;
+use crate::assembly::Fields;
 use crate::boundary::resolve;
 use crate::plugin::{FemFluid, relocate};
 
@@ -62,7 +64,14 @@ pub fn load(fluid: &mut FemFluid, bytes: &[u8]) -> Result<(), String> {
         let mesh = mesh::decode(&mut d)?;
         let conditions =
             resolve(&mesh, &follower.boundaries, "fluid").map_err(|e| e.to_string())?;
-        let fields = fluid.solver.fields.clone();
+        // Placeholders on the new mesh: `solver::decode` sets them.
+        let n = mesh.nodes().len();
+        let fields = Fields {
+            velocity: vec![Vec2::zeros(); n],
+            pressure: vec![0.0; n],
+            porosity: vec![1.0; n],
+            force: vec![Vec2::zeros(); n],
+        };
         fluid.solver = fluid.solver.on_new_mesh(mesh, conditions, fields)?;
         if let Some(grains) = &mut fluid.grains {
             grains.move_to_mesh(fluid.solver.mesh.nodes(), fluid.solver.mesh.triangles());
