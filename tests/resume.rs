@@ -102,10 +102,13 @@ fn the_drum_resumes_bit_for_bit() {
 }
 
 /// At the defaults: the LU held for Jacobian reuse (saved as the matrix it came from)
-/// and the last correction GMRES starts from carry over.
+/// and the last correction GMRES starts from carry over; f64 factors too.
 #[test]
 fn a_fluid_channel_resumes_bit_for_bit() {
-    resumed_equals_uninterrupted("channel", "porous_channel.toml", &[], "1.0", "1.5", "3.0");
+    let case = "porous_channel.toml";
+    resumed_equals_uninterrupted("channel", case, &[], "1.0", "1.5", "3.0");
+    let double = ["fluid.lu_precision=\"double\""];
+    resumed_equals_uninterrupted("channel_f64", case, &double, "1.0", "1.5", "3.0");
 }
 
 /// At the defaults, NSCD's and the fluid's state both saved. The drag law warns once per

@@ -23,6 +23,11 @@ impl Encoder {
         self.u64(xs.len() as u64);
         xs.iter().for_each(|&x| self.f64(x));
     }
+    pub fn f32s(&mut self, xs: &[f32]) {
+        self.u64(xs.len() as u64);
+        xs.iter()
+            .for_each(|&x| self.bytes.extend_from_slice(&x.to_bits().to_le_bytes()));
+    }
     pub fn vec2s(&mut self, xs: &[Vec2]) {
         self.u64(xs.len() as u64);
         xs.iter().for_each(|x| {
@@ -85,6 +90,15 @@ impl<'a> Decoder<'a> {
     pub fn f64s(&mut self) -> Decoded<Vec<f64>> {
         let n = self.len(8)?;
         (0..n).map(|_| self.f64()).collect()
+    }
+    pub fn f32s(&mut self) -> Decoded<Vec<f32>> {
+        let n = self.len(4)?;
+        (0..n)
+            .map(|_| {
+                let bytes = self.take(4)?.try_into().expect("4 bytes");
+                Ok(f32::from_bits(u32::from_le_bytes(bytes)))
+            })
+            .collect()
     }
     pub fn vec2s(&mut self) -> Decoded<Vec<Vec2>> {
         let n = self.len(16)?;

@@ -51,6 +51,12 @@ pub enum FactorPrecision {
     Single,
 }
 
+/// The values of the matrix the factors held were computed from ([`SparseLu::held`]).
+pub enum HeldValues<'a> {
+    Single(&'a [f32]),
+    Double(&'a [f64]),
+}
+
 /// The pattern's symbolic LU, its factors and everything a factorisation reuses.
 pub struct SparseLu {
     pub ordering: ColumnOrdering,
@@ -220,16 +226,14 @@ impl SparseLu {
         self.factorised
     }
 
-    /// The factors held: their precision and the matrix values they were computed from
-    /// (f32 ones widened to f64, exactly), so that a resumed run factorises the same
-    /// matrix again and holds the same factors (`crate::checkpoint`).
-    pub fn held(&self) -> Option<(FactorPrecision, Vec<f64>)> {
-        let precision = self.factorised?;
-        let values = match precision {
-            FactorPrecision::Double => self.double.values.clone(),
-            FactorPrecision::Single => self.single.values.iter().map(|&v| v as f64).collect(),
-        };
-        Some((precision, values))
+    /// The matrix values the factors held were computed from, in their precision, so
+    /// that a resumed run factorises the same matrix again and holds the same factors
+    /// (`crate::checkpoint`).
+    pub fn held(&self) -> Option<HeldValues<'_>> {
+        Some(match self.factorised? {
+            FactorPrecision::Double => HeldValues::Double(&self.double.values),
+            FactorPrecision::Single => HeldValues::Single(&self.single.values),
+        })
     }
 
     /// Drops the factors held (a resumed run that saved none).

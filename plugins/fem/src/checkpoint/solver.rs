@@ -1,15 +1,16 @@
 //! The FEM solver's state carried from one step to the next: the fields, the porosity
 //! and dt the last step ended with, the last Newton correction (GMRES's first guess,
 //! `crate::krylov`) and the factors held for Jacobian reuse. The factors are saved as
-//! the matrix they were computed from and its precision: the numeric LU of the same
-//! values on the same symbolic analysis is the same bits, so the resumed run's GMRES is
-//! preconditioned exactly as the uninterrupted run's, and refactorises where it would.
+//! the matrix they were computed from, in their precision (f32 factors: f32 values,
+//! widened exactly on load, narrowed back by the factorisation). The numeric LU of the
+//! same values on the same symbolic analysis is the same bits, so the resumed run's
+//! GMRES is preconditioned as the uninterrupted run's, and refactorises where it would.
 
 use faer::sparse::SparseColMatRef;
 use sablier_framework::checkpoint::codec::{Decoded, Decoder, Encoder};
 
 use crate::FemSolver;
-use crate::lu::FactorPrecision;
+use crate::lu::{FactorPrecision, HeldValues};
 
 pub fn encode(solver: &FemSolver, e: &mut Encoder) {
     let f = &solver.fields;
@@ -20,13 +21,19 @@ pub fn encode(solver: &FemSolver, e: &mut Encoder) {
     e.f64s(&solver.previous_porosity);
     e.f64(solver.last_dt);
     e.f64s(&solver.correction);
-    let held = solver.linear.lu.held();
-    e.u64(match held.as_ref().map(|h| h.0) {
-        None => 0,
-        Some(FactorPrecision::Single) => 1,
-        Some(FactorPrecision::Double) => 2,
-    });
-    e.f64s(held.as_ref().map_or(&[][..], |h| &h.1));
+    // Without reuse every solve factorises first: the factors held are never used.
+    let reused = solver.linear.settings.jacobian_reuse;
+    match solver.linear.lu.held().filter(|_| reused) {
+        None => e.u64(0),
+        Some(HeldValues::Single(values)) => {
+            e.u64(1);
+            e.f32s(values);
+        }
+        Some(HeldValues::Double(values)) => {
+            e.u64(2);
+            e.f64s(values);
+        }
+    }
 }
 
 /// Sets `solver`'s state (on the mesh the state was saved on) and factorises the held
@@ -54,13 +61,15 @@ pub fn decode(solver: &mut FemSolver, d: &mut Decoder) -> Decoded<()> {
     solver.previous_porosity = previous_porosity;
     solver.last_dt = last_dt;
     solver.correction = correction;
-    let precision = match d.u64()? {
-        0 => None,
-        1 => Some(FactorPrecision::Single),
-        2 => Some(FactorPrecision::Double),
+    let (precision, values) = match d.u64()? {
+        0 => (None, Vec::new()),
+        1 => (
+            Some(FactorPrecision::Single),
+            d.f32s()?.into_iter().map(f64::from).collect(),
+        ),
+        2 => (Some(FactorPrecision::Double), d.f64s()?),
         other => return Err(format!("its LU precision {other} is unknown")),
     };
-    let values = d.f64s()?;
     let Some(precision) = precision else {
         solver.linear.lu.forget();
         return Ok(());
