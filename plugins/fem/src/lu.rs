@@ -51,6 +51,12 @@ pub enum FactorPrecision {
     Single,
 }
 
+/// The values of the matrix the factors held were computed from ([`SparseLu::held`]).
+pub enum HeldValues<'a> {
+    Single(&'a [f32]),
+    Double(&'a [f64]),
+}
+
 /// The pattern's symbolic LU, its factors and everything a factorisation reuses.
 pub struct SparseLu {
     pub ordering: ColumnOrdering,
@@ -218,6 +224,21 @@ impl SparseLu {
     /// The precision of the factors held, if any.
     pub fn factorised(&self) -> Option<FactorPrecision> {
         self.factorised
+    }
+
+    /// The matrix values the factors held were computed from, in their precision, so
+    /// that a resumed run factorises the same matrix again and holds the same factors
+    /// (`crate::checkpoint`).
+    pub fn held(&self) -> Option<HeldValues<'_>> {
+        Some(match self.factorised? {
+            FactorPrecision::Double => HeldValues::Double(&self.double.values),
+            FactorPrecision::Single => HeldValues::Single(&self.single.values),
+        })
+    }
+
+    /// Drops the factors held (a resumed run that saved none).
+    pub fn forget(&mut self) {
+        self.factorised = None;
     }
 
     /// x ← (LU)⁻¹ x.

@@ -17,6 +17,7 @@ pub mod element;
 use std::f64::consts::PI;
 use std::time::Instant;
 
+use sablier_framework::checkpoint::codec::{Decoded, Decoder, Encoder};
 use sablier_framework::{DragInput, DragLaw, RunError, State, Vec2};
 
 pub use element::{ElementCoupling, PieceTerms};
@@ -382,5 +383,20 @@ fn stage(message: String) -> RunError {
     RunError::Stage {
         stage: "fluid coupling",
         message,
+    }
+}
+
+impl GrainCoupling {
+    /// What carries over from one fluid step to the next besides what `prepare` makes
+    /// anew from the grains at every step (the dry grains and means `observe` reads
+    /// among it): whether the drag law's range warning was given, so that a resumed run
+    /// does not give it again.
+    pub(crate) fn encode(&self, e: &mut Encoder) {
+        e.bool(self.warned);
+    }
+
+    pub(crate) fn decode(&mut self, d: &mut Decoder) -> Decoded<()> {
+        self.warned = d.bool()?;
+        Ok(())
     }
 }
