@@ -82,7 +82,12 @@ fn resumed_equals_uninterrupted(
     }
     assert_eq!(hash(&whole), hash(&parts), "{label}: final states differ");
     let stderr = |o: &Output| String::from_utf8_lossy(&o.stderr).into_owned();
-    (parts, [stderr(&first), stderr(&resumed)])
+    let resumed_stderr = stderr(&resumed);
+    assert!(
+        !resumed_stderr.contains("keeps no checkpoint state"),
+        "{label}: {resumed_stderr}"
+    );
+    (parts, [stderr(&first), resumed_stderr])
 }
 
 #[test]
@@ -137,6 +142,13 @@ fn a_remeshed_coupled_box_resumes_bit_for_bit() {
     ];
     let (label, case) = ("remeshed", "hindered_box.toml");
     resumed_equals_uninterrupted(label, case, &sets, "2e-3", "4.5e-3", "8e-3");
+}
+
+/// The cloud scenario saves the height that `cloud.fall` is measured from; remeshed.
+#[test]
+fn the_falling_cloud_resumes_bit_for_bit() {
+    let sets = ["case.output_every=0.02", "case.vtk=false"];
+    resumed_equals_uninterrupted("cloud", "cloud.toml", &sets, "0.02", "0.03", "0.06");
 }
 
 #[test]

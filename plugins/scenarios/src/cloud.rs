@@ -16,6 +16,7 @@ use std::f64::consts::PI;
 use serde::Deserialize;
 
 use sablier_framework::check;
+use sablier_framework::checkpoint::codec::{Decoder, Encoder};
 use sablier_framework::config::plugin_params;
 use sablier_framework::model::GrainSpec;
 use sablier_framework::rng::SplitMix64;
@@ -173,6 +174,22 @@ impl Scenario for Cloud {
         values.extend(
             [mean.y, start - mean.y, velocity, 2.0 * spread, tail].map(Observation::Number),
         );
+    }
+
+    /// The start height that `cloud.fall` is measured from, once the first output set it.
+    fn save_state(&self) -> Option<Vec<u8>> {
+        let mut e = Encoder::default();
+        e.bool(self.initial_height.is_some());
+        e.f64(self.initial_height.unwrap_or(0.0));
+        Some(e.bytes)
+    }
+
+    fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        let mut d = Decoder::new(bytes);
+        let (set, height) = (d.bool()?, d.f64()?);
+        d.finish()?;
+        self.initial_height = set.then_some(height);
+        Ok(())
     }
 }
 

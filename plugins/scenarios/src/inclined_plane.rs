@@ -182,4 +182,13 @@ impl Scenario for InclinedPlane {
             .map(Observation::Number),
         );
     }
+
+    /// Nothing carries between steps: |g| is set again when the resumed case is built.
+    fn save_state(&self) -> Option<Vec<u8>> {
+        Some(Vec::new())
+    }
+
+    fn load_state(&mut self, _bytes: &[u8]) -> Result<(), String> {
+        Ok(())
+    }
 }
