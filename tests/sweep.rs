@@ -305,11 +305,9 @@ fn a_point_that_fails_midway_is_marked_with_its_error_and_retried_on_resume() {
 
 #[test]
 fn an_interrupted_point_goes_on_from_its_checkpoint() {
-    // The settings of tests/signals.rs, under which a resumed box pile ends in the
-    // uninterrupted run's bits.
+    // At the defaults: a resumed box pile ends in the uninterrupted run's bits
+    // (tests/resume.rs).
     let sets = [
-        "contact.nscd.warm_start=false",
-        "contact.nscd.polish=\"off\"",
         "case.output_every=0.01",
         "case.end_time=0.6",
         "case.vtk=false",
