@@ -28,10 +28,7 @@ use std::time::Instant;
 use common::{Table, cell, median, text};
 use plot::plot;
 use sablier::framework::Vec2;
-use sablier_fem::linear::LinearSettings;
-use sablier_fem::lu::{ColumnOrdering, FactorPrecision, Par, SparseColMatRef, SparseLu};
-use sablier_fem::plugin::FemFluid;
-use sablier_fem::solver::LuThreads;
+use sablier_fem::{ColumnOrdering, FactorPrecision, FemFluid, LinearSettings, LuThreads};
 
 /// MigFlow 1.4, falling-cloud case, about 2300 nodes (6816 unknowns), MKL PARDISO.
 const MIGFLOW_NODES: f64 = 2300.0;
@@ -194,14 +191,14 @@ fn measure(n: usize, newton: usize, repeats: usize, steps: usize) -> Vec<Measure
             let mut fluid = cavity(n, newton);
             (nodes, triangles) = (
                 fluid.solver.mesh.nodes().len(),
-                fluid.solver.triangles.len(),
+                fluid.solver.mesh.triangles().len(),
             );
             fluid.solver.lu_threads = setting.threads;
-            fluid.solver.linear.settings = LinearSettings {
+            fluid.solver.set_linear_settings(LinearSettings {
                 jacobian_reuse: setting.reuse,
                 factor_precision: setting.precision,
                 ..LinearSettings::default()
-            };
+            });
             fluid.solver.step(0.1).expect("the warm-up step");
             let rows: Vec<StepRow> = (0..steps)
                 .map(|_| {
@@ -273,10 +270,6 @@ fn compare_orderings(n: usize, table: &mut Table) {
     for _ in 0..3 {
         fluid.solver.step(0.1).expect("a step");
     }
-    let jacobian = fluid.solver.jacobian();
-    let coordinates = fluid.solver.node_coordinates();
-    let unknowns = jacobian.ncols();
-    let b: Vec<f64> = (0..unknowns).map(|i| (0.37 * i as f64).sin()).collect();
     let variants = [
         (ColumnOrdering::Colamd, FactorPrecision::Double),
         (ColumnOrdering::Amd, FactorPrecision::Double),
@@ -284,32 +277,13 @@ fn compare_orderings(n: usize, table: &mut Table) {
         (ColumnOrdering::Colamd, FactorPrecision::Single),
     ];
     for (ordering, precision) in variants {
-        let start = Instant::now();
-        let mut lu =
-            SparseLu::new(jacobian.symbolic(), ordering, &coordinates).expect("a symbolic LU");
-        let symbolic = common::seconds_since(start);
-        let factorisation = median(
-            &(0..5)
-                .map(|_| {
-                    let start = Instant::now();
-                    lu.factorise(jacobian, precision, Par::Seq)
-                        .expect("a factorisation");
-                    common::seconds_since(start)
-                })
-                .collect::<Vec<_>>(),
-        );
-        let mut x = b.clone();
-        let solve = median(
-            &(0..10)
-                .map(|_| {
-                    x.copy_from_slice(&b);
-                    let start = Instant::now();
-                    lu.solve_in_place(&mut x, Par::Seq);
-                    common::seconds_since(start)
-                })
-                .collect::<Vec<_>>(),
-        );
-        let residual = relative_residual(jacobian, &x, &b);
+        let timing = fluid
+            .solver
+            .time_lu(ordering, precision, (5, 10))
+            .expect("an LU of the Jacobian");
+        let (unknowns, residual) = (timing.unknowns, timing.relative_residual);
+        let (symbolic, factorisation, solve) =
+            (timing.symbolic, timing.factorisation, timing.solve);
         println!(
             "{:>6} nodes, {ordering:?} {precision:?}: symbolic {:.2} ms, LU {:.2} ms, solve {:.3} ms, residual {residual:.1e}",
             (n + 1) * (n + 1),
@@ -328,19 +302,6 @@ fn compare_orderings(n: usize, table: &mut Table) {
             format!("{residual:.2e}"),
         ]);
     }
-}
-
-/// ‖A x − b‖ / ‖b‖.
-fn relative_residual(a: SparseColMatRef<'_, usize, f64>, x: &[f64], b: &[f64]) -> f64 {
-    let mut r: Vec<f64> = b.iter().map(|v| -v).collect();
-    let (col_ptr, row_idx) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
-    for (j, &xj) in x.iter().enumerate() {
-        for k in col_ptr[j]..col_ptr[j + 1] {
-            r[row_idx[k]] += a.val()[k] * xj;
-        }
-    }
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    norm(&r) / norm(b)
 }
 
 const HEADER: [&str; 20] = [

@@ -17,7 +17,7 @@ use crate::coupling::{GrainCoupling, StepGrains};
 use crate::params::{BoundarySpec, RemeshSpec};
 use crate::plugin::positive;
 use crate::projection::locate::TriangleGrid;
-use crate::remesh::{Continuity, NodeMap, carried_divergence, project_divergence};
+use crate::remesh::transfer;
 
 /// What a remesh needs besides the solver: the size field's parameters, the rectangle,
 /// the boundary conditions to resolve on each new mesh.
@@ -111,14 +111,7 @@ impl MeshFollower {
         step: &StepGrains<'_>,
     ) -> Result<(), RunError> {
         let (mesh, conditions) = self.mesh(step.state)?;
-        let map = NodeMap::new(&solver.mesh, mesh.nodes());
-        let mut fields = map.fields(&solver.fields);
-        let source = carried_divergence(&solver.mesh, &solver.fields.velocity, &map, &mesh);
-        let continuity = Continuity {
-            grains: None,
-            source: Some(&source),
-        };
-        project_divergence(&mesh, &conditions, &mut fields, &continuity)
+        let (mut fields, _) = transfer(solver, &mesh, &conditions)
             .map_err(|e| stage(format!("projecting the fluid onto the new mesh: {e}")))?;
         grains.move_to_mesh(mesh.nodes(), mesh.triangles());
         grains.prepare(step, &fields.velocity, &mut fields.porosity)?;

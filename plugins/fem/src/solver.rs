@@ -335,6 +335,12 @@ impl FemSolver {
         Ok(())
     }
 
+    /// Replaces the linear solver's settings; the column ordering applies from the next
+    /// symbolic analysis (a new mesh, or [`Self::set_column_ordering`]).
+    pub fn set_linear_settings(&mut self, settings: LinearSettings) {
+        self.linear.settings = settings;
+    }
+
     /// The Jacobian of the last assembly (constrained rows replaced).
     pub fn jacobian(&self) -> SparseColMatRef<'_, usize, f64> {
         self.matrix.as_ref()

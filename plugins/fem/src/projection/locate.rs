@@ -105,6 +105,7 @@ impl TriangleGrid {
         [0, 1].map(|a| (local[a].max(0.0) as usize).min(self.cells[a] - 1))
     }
 
+    #[cfg(test)]
     pub fn triangle_count(&self) -> usize {
         self.corners.len()
     }

@@ -37,7 +37,7 @@ use std::f64::consts::PI;
 
 use sablier_framework::Vec2;
 
-pub use disk_triangle::{Overlap, disk_triangle_overlap};
+pub use disk_triangle::disk_triangle_overlap;
 pub use locate::TriangleGrid;
 
 use crate::element::P1Triangle;
@@ -87,15 +87,18 @@ impl GrainPieces {
         &self.offsets
     }
 
+    #[cfg(test)]
     pub fn grain_count(&self) -> usize {
         self.offsets.len().saturating_sub(1)
     }
 
+    #[cfg(test)]
     /// The pieces of grain `i` (empty when its centre lies outside the mesh).
     pub fn of_grain(&self, i: usize) -> &[Piece] {
         &self.pieces[self.offsets[i]..self.offsets[i + 1]]
     }
 
+    #[cfg(test)]
     /// Σ_j S_j of grain `i`: π r² unless clipped by the mesh boundary (or outside).
     pub fn grain_area(&self, i: usize) -> f64 {
         self.of_grain(i).iter().map(|p| p.area).sum()
@@ -148,11 +151,13 @@ impl Projection {
         }
     }
 
+    #[cfg(test)]
     /// The projection onto a checked mesh (its triangles are counter-clockwise).
     pub fn from_mesh(mesh: &sablier_mesh::Mesh) -> Projection {
         Projection::new(mesh.nodes(), mesh.triangles())
     }
 
+    #[cfg(test)]
     pub fn grid(&self) -> &TriangleGrid {
         &self.grid
     }
@@ -162,14 +167,10 @@ impl Projection {
         &self.nodal_volume
     }
 
+    #[cfg(test)]
     /// A triangle that contains `point`, or `None` outside the mesh.
     pub fn locate(&self, point: Vec2) -> Option<usize> {
         self.grid.locate(point)
-    }
-
-    /// φ_a(`point`) for the three nodes of `triangle` (the barycentric coordinates).
-    pub fn barycentric(&self, triangle: usize, point: Vec2) -> [f64; 3] {
-        self.elements[triangle].barycentric(&self.nodes, point)
     }
 
     /// Nodes, φ_a(ξ_j) and ∇φ_a of a piece's triangle: what the coupling needs to
@@ -269,6 +270,7 @@ impl Projection {
         }
     }
 
+    #[cfg(test)]
     /// ε_n = 1 − s_n / V_n, into `out` (one per node). Not clamped: an overfilled node
     /// (overlapping grains) reads below 0, and the caller clamps where ε enters the
     /// fluid's own terms.

@@ -54,6 +54,7 @@ pub struct Continuity<'a> {
 /// The continuity residual before and after, each as max_a |c_a| over the largest row's
 /// Σ |terms| (the scale of ∇·u that cancels in it).
 #[derive(Clone, Copy, Debug, Default)]
+#[cfg_attr(not(test), allow(dead_code))]
 pub struct ProjectionReport {
     pub residual_before: f64,
     pub residual_after: f64,

@@ -174,11 +174,10 @@ fn lumped_volumes(mesh: &Mesh) -> Vec<f64> {
     volume
 }
 
-/// What a remeshing did.
+/// What a remeshing did; the tests check it.
 #[derive(Clone, Copy, Debug)]
+#[cfg_attr(not(test), allow(dead_code))]
 pub struct RemeshReport {
-    /// New nodes outside the old mesh (extrapolated).
-    pub outside: usize,
     pub projection: ProjectionReport,
 }
 
@@ -199,27 +198,32 @@ impl FemSolver {
     }
 }
 
-/// The whole transfer: interpolation, projection onto the carried divergence, and the
-/// solver on `mesh`.
+/// The fluid carried over to `mesh`: interpolated, then projected onto the old field's
+/// weak divergence carried over as a density (PSPG leaves a Galerkin divergence that a
+/// projection onto zero would take out of the flow).
+pub fn transfer(
+    old: &FemSolver,
+    mesh: &Mesh,
+    conditions: &Conditions,
+) -> Result<(Fields, RemeshReport), String> {
+    let map = NodeMap::new(&old.mesh, mesh.nodes());
+    let mut fields = map.fields(&old.fields);
+    let source = carried_divergence(&old.mesh, &old.fields.velocity, &map, mesh);
+    let continuity = Continuity {
+        grains: None,
+        source: Some(&source),
+    };
+    let projection = project_divergence(mesh, conditions, &mut fields, &continuity)?;
+    Ok((fields, RemeshReport { projection }))
+}
+
+/// The whole transfer and the solver on `mesh` (for a fluid without grains).
+#[cfg(test)]
 pub fn remesh(
     old: &FemSolver,
     mesh: Mesh,
     conditions: Conditions,
 ) -> Result<(FemSolver, RemeshReport), String> {
-    let map = NodeMap::new(&old.mesh, mesh.nodes());
-    let mut fields = map.fields(&old.fields);
-    let source = carried_divergence(&old.mesh, &old.fields.velocity, &map, &mesh);
-    let continuity = Continuity {
-        grains: None,
-        source: Some(&source),
-    };
-    let projection = project_divergence(&mesh, &conditions, &mut fields, &continuity)?;
-    let solver = old.on_new_mesh(mesh, conditions, fields)?;
-    Ok((
-        solver,
-        RemeshReport {
-            outside: map.outside,
-            projection,
-        },
-    ))
+    let (fields, report) = transfer(old, &mesh, &conditions)?;
+    Ok((old.on_new_mesh(mesh, conditions, fields)?, report))
 }

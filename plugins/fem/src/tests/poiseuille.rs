@@ -1,10 +1,10 @@
 //! Plane Poiseuille flow (ORACLES.md §6): the L2 error of the velocity falls at second
 //! order under refinement, and the wall shear matches μ du/dy.
 
-mod common;
+use super::common;
 
-use sablier_fem::element::QUADRATURE;
-use sablier_fem::plugin::FemFluid;
+use crate::element::QUADRATURE;
+use crate::plugin::FemFluid;
 use sablier_framework::Vec2;
 
 fn exact(x: Vec2) -> Vec2 {

@@ -1,9 +1,9 @@
 //! A uniform fixed bed with Ergun drag gives Ergun's pressure drop (ORACLES.md §5),
 //! within 1 %.
 
-mod common;
+use super::common;
 
-use sablier_fem::kernel::ergun_resistance;
+use crate::kernel::ergun_resistance;
 use sablier_framework::Vec2;
 
 #[test]

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use sablier_fem::plugin::FemFluid;
+use crate::plugin::FemFluid;
 use sablier_framework::Vec2;
 
 pub fn case_path(name: &str) -> PathBuf {

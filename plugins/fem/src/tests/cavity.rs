@@ -3,9 +3,9 @@
 //! both centre lines, at Re = 100 and Re = 1000, from steady states reached by implicit
 //! Euler with dt = 0.1.
 
-mod common;
+use super::common;
 
-use sablier_fem::plugin::FemFluid;
+use crate::plugin::FemFluid;
 use sablier_framework::Vec2;
 
 const Y: [f64; 17] = [
@@ -35,7 +35,7 @@ const V_1000: [f64; 17] = [
 
 fn velocity_at(fluid: &FemFluid, point: Vec2) -> Vec2 {
     let solver = &fluid.solver;
-    sablier_fem::observe::Probe::locate(&solver.triangles, solver.mesh.nodes(), point)
+    crate::observe::Probe::locate(&solver.triangles, solver.mesh.nodes(), point)
         .expect("inside the cavity")
         .sample(solver)
         .0

@@ -1,14 +1,14 @@
-//! Carrying the fluid over to a new mesh (`sablier_fem::remesh`): linear fields exactly,
+//! Carrying the fluid over to a new mesh (`crate::remesh`): linear fields exactly,
 //! the continuity residual back to round-off, and a channel flow remeshed every 10 steps
 //! against the same run on a fixed mesh.
 
 use std::collections::BTreeMap;
 
-use sablier_fem::assembly::Fields;
-use sablier_fem::boundary::{Conditions, VelocityCondition, resolve};
-use sablier_fem::params::BoundarySpec;
-use sablier_fem::remesh::{Continuity, NodeMap, project_divergence, remesh};
-use sablier_fem::{FemSolver, FluidConstants, NewtonSettings};
+use crate::assembly::Fields;
+use crate::boundary::{Conditions, VelocityCondition, resolve};
+use crate::params::BoundarySpec;
+use crate::remesh::{Continuity, NodeMap, project_divergence, remesh};
+use crate::{FemSolver, FluidConstants, NewtonSettings};
 use sablier_framework::Vec2;
 use sablier_mesh::{GradedRectangle, Mesh, Rectangle};
 
@@ -290,8 +290,8 @@ fn remeshing_a_channel_flow_changes_flux_and_mean_velocity_below_1e_3() {
 /// with ṽ_j's part that moves with u, and the one driven by ∇p, both present.
 #[test]
 fn with_grains_the_coupled_continuity_is_restored() {
-    use sablier_fem::coupling::{ElementCoupling, PieceTerms};
-    use sablier_fem::element::P1Triangle;
+    use crate::coupling::{ElementCoupling, PieceTerms};
+    use crate::element::P1Triangle;
     let (min, max) = (Vec2::new(0.0, 0.0), Vec2::new(1.0, 1.0));
     let mesh = graded(min, max, &|_| 0.08);
     let conditions = conditions(&mesh, &CHANNEL.replace("16.0", "1.0"));

@@ -3,10 +3,10 @@
 
 use std::collections::BTreeMap;
 
-use sablier_fem::assembly::Fields;
-use sablier_fem::boundary::resolve;
-use sablier_fem::params::BoundarySpec;
-use sablier_fem::{FemSolver, FluidConstants, NewtonSettings};
+use crate::assembly::Fields;
+use crate::boundary::resolve;
+use crate::params::BoundarySpec;
+use crate::{FemSolver, FluidConstants, NewtonSettings};
 use sablier_framework::Vec2;
 use sablier_mesh::rectangle::Rectangle;
 

@@ -1,14 +1,13 @@
-//! The grain projection (`sablier_fem::projection`) against an independent computation
+//! The grain projection (`crate::projection`) against an independent computation
 //! of ∫_disk φ_n (`projection/reference.rs`: chords and adaptive Gauss–Kronrod), and its
 //! geometry: conservation, clipping at walls, point location, degenerate disks.
 
-#[path = "projection/reference.rs"]
 mod reference;
 
 use std::f64::consts::PI;
 
+use crate::projection::{GrainPieces, Projection, ProjectionMode};
 use reference::{gauss_kronrod, reference_moments, reference_nodal};
-use sablier_fem::projection::{GrainPieces, Projection, ProjectionMode};
 use sablier_framework::Vec2;
 use sablier_mesh::{Disk, Mesh, Rectangle};
 
@@ -403,7 +402,7 @@ fn median_micros(mut f: impl FnMut()) -> (f64, f64) {
     (wall[10], (cpu_nanos() - cpu_start) * 1e-3 / runs as f64)
 }
 
-/// Not a timed test: `cargo test --release -p sablier-fem --test projection -- --ignored
+/// Not a timed test: `cargo test --release -p sablier-fem --lib tests::projection -- --ignored
 /// --nocapture` prints the cost of a projection at the falling cloud's sizes (3500 grains
 /// of 25 µm in a cloud of 3.3 mm, triangles of 1.5 mm) and with grains as large as
 /// the triangles.

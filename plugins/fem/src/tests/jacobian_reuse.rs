@@ -3,10 +3,10 @@
 //! a sudden change of dt and of the lid speed, a stale LU refreshed, the same bits
 //! twice, and the linear-solve keys validated.
 
-mod common;
+use super::common;
 
-use sablier_fem::boundary::VelocityCondition;
-use sablier_fem::plugin::FemFluid;
+use crate::boundary::VelocityCondition;
+use crate::plugin::FemFluid;
 use sablier_framework::Vec2;
 
 /// A 24 × 24 cavity at Re = 100 with one Newton step per time step, so that every

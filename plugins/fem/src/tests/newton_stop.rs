@@ -3,9 +3,9 @@
 //! in fewer iterations, on a lid-driven cavity at Re = 100; and the first correction
 //! of each step solved loosely (`first_krylov_tolerance`).
 
-mod common;
+use super::common;
 
-use sablier_fem::plugin::FemFluid;
+use crate::plugin::FemFluid;
 
 /// A 24 × 24 cavity, converged steps (at most 10 Newton iterations, tolerance 1e-8).
 fn cavity(error_estimate: bool) -> FemFluid {
