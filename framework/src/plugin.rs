@@ -157,6 +157,13 @@ pub trait FluidSolver: Send {
 
     fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
 
+    /// The force of the fluid on the boundary tagged `tag` at its current state (N per
+    /// unit depth), the one its own columns report; `None` (the default) for a solver
+    /// without such a boundary.
+    fn boundary_force(&mut self, _tag: &str) -> Option<Vec2> {
+        None
+    }
+
     /// Where the solver's time went so far (zero if it keeps no timers).
     fn times(&self) -> FluidTimes {
         FluidTimes::default()
@@ -266,6 +273,11 @@ pub trait Scenario: Send {
 
     /// One value per name, at an output time.
     fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
+
+    /// Sees the fluid once per output interval, after the fluid step that ends on the
+    /// output time (its state is then the one `observe` will write): for observables that
+    /// add the fluid's part, as the obstacle channel's total drag.
+    fn see_fluid(&mut self, _fluid: &mut dyn FluidSolver) {}
 
     /// The state this plugin carries from step to step, for a checkpoint taken at an
     /// output time; `None` (the default): it keeps none it can save, and a resumed run

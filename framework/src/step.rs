@@ -137,6 +137,10 @@ pub fn step(sim: &mut Simulation, ws: &mut StepWorkspace, remaining: f64) -> Res
                 }
                 advanced?;
                 ws.times.fluid += lap(&mut clock);
+                if let (true, Some(fluid)) = (ws.fluid.ends_at_output, sim.fluid.as_deref_mut()) {
+                    sim.scenario.see_fluid(fluid);
+                    ws.times.scenario += lap(&mut clock);
+                }
             }
             if ws.fluid.ends_at_output {
                 remaining
