@@ -86,13 +86,7 @@ pub fn observe(solver: &FemSolver, probes: &[Probe], values: &mut Vec<Observatio
         ]
         .map(Observation::Number),
     );
-    // Open boundaries own no node (so have no reaction): their force is p n.
-    let (flux, mut force) = (solver.boundary_fluxes(), solver.reaction_forces());
-    for edge in &solver.conditions.edges {
-        if let Some(pressure) = solver.conditions.open_pressure[edge.tag] {
-            force[edge.tag] += pressure * edge.normal_length;
-        }
-    }
+    let (flux, force) = (solver.boundary_fluxes(), boundary_forces(solver));
     for (flux, force) in flux.iter().zip(&force) {
         values.extend([*flux, force.x, force.y].map(Observation::Number));
     }
@@ -100,4 +94,17 @@ pub fn observe(solver: &FemSolver, probes: &[Probe], values: &mut Vec<Observatio
         let (u, p) = probe.sample(solver);
         values.extend([u.x, u.y, p].map(Observation::Number));
     }
+}
+
+/// The fluid's force on each tagged boundary (N per unit depth), from the reactions of
+/// the last assembly (`FemSolver::refresh_reactions`). Open boundaries own no node (so
+/// have no reaction): their force is p n.
+pub fn boundary_forces(solver: &FemSolver) -> Vec<Vec2> {
+    let mut force = solver.reaction_forces();
+    for edge in &solver.conditions.edges {
+        if let Some(pressure) = solver.conditions.open_pressure[edge.tag] {
+            force[edge.tag] += pressure * edge.normal_length;
+        }
+    }
+    force
 }

@@ -14,7 +14,7 @@ use crate::coupling::{CouplingSettings, GRAIN_OBSERVABLES, GrainCoupling, Outsid
 use crate::follow::{MeshFollower, locate_probe};
 use crate::linear::LinearSettings;
 use crate::lu::{ColumnOrdering, FactorPrecision};
-use crate::observe::{Probe, observable_names, observe};
+use crate::observe::{Probe, boundary_forces, observable_names, observe};
 use crate::params::{FemParams, PorositySpec};
 use crate::projection::ProjectionMode;
 use crate::projection::locate::TriangleGrid;
@@ -443,6 +443,14 @@ impl FluidSolver for FemFluid {
             let grains = grain_momentum(state);
             values.extend([fluid.x, fluid.y, grains.x, grains.y].map(Observation::Number));
         }
+    }
+
+    /// As `observe`'s `fluid.TAG.fx/fy`: the reactions of the current state, refreshed.
+    fn boundary_force(&mut self, tag: &str) -> Option<Vec2> {
+        let index = self.solver.mesh.tags().iter().position(|t| t == tag)?;
+        self.solver
+            .refresh_reactions(self.grains.as_ref().map(|g| g.elements.as_slice()));
+        boundary_forces(&self.solver).get(index).copied()
     }
 
     fn fingerprint(&self, hash: &mut Fingerprint) {
