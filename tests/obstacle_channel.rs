@@ -201,7 +201,8 @@ fn bad_keys_exit_2_naming_the_key() {
 
 /// The immersed variant: the fluid on the flow zone, the grains outside it dry. Over
 /// 0.5 s the grains are conserved, the fluid's force on the hole is written beside the
-/// contact force, and the grains outside the mesh are counted dry.
+/// contact force and added to it in the drag, and the grains outside the mesh are
+/// counted dry.
 #[test]
 fn the_immersed_channel_keeps_its_grains_and_writes_the_fluid_force() {
     let case = wet_case("channel_wet");
@@ -215,6 +216,20 @@ fn the_immersed_channel_keeps_its_grains_and_writes_the_fluid_force() {
     );
     let dry = series.numbers("fluid.dry_grains");
     assert!(dry[1..].iter().all(|d| *d > 0.0 && *d < 400.0), "{dry:?}");
+    // The drag is the contact part plus the fluid's, which is the FEM's force on the hole.
+    let (drag, contact) = (
+        series.numbers("channel.drag"),
+        series.numbers("channel.contact_drag"),
+    );
+    let part = series.numbers("channel.fluid_drag");
+    for k in 0..drag.len() {
+        assert_eq!(part[k], -fluid[k], "row {k}");
+        assert_eq!(drag[k], contact[k] + part[k], "row {k}");
+    }
+    assert!(
+        contact.iter().any(|c| *c > 0.0),
+        "grains touch the disk: {contact:?}"
+    );
 }
 
 /// The obstacle the grains meet and the hole the fluid sees must be one circle: a

@@ -13,9 +13,14 @@
 //! channel and is tried again at the next step: no grain vanishes. The channel walls are
 //! frictionless; the obstacle is the circle wall `obstacle` (material `obstacle`).
 //!
-//! Observables (`channel.*`), forces per unit depth, averaged over the output interval:
-//! - `drag`, `lift`: the grains' contact force on the obstacle along the stream (−y)
-//!   and across it (x) (N/m); with a fluid, `fluid.obstacle.fx/fy` hold its part;
+//! Observables (`channel.*`), forces per unit depth (N/m):
+//! - `drag`, `lift`: the force on the obstacle along the stream (−y) and across it (x),
+//!   the sum of the two parts below (MigFlow's `2d_drag` drag);
+//! - `contact_drag`, `contact_lift`: the grains' contact force, averaged over the output
+//!   interval;
+//! - `fluid_drag`, `fluid_lift`: the fluid's force on the mesh boundary tagged
+//!   `obstacle` (pressure plus viscous, its hydrostatic buoyancy ρ_f g π R² included) at
+//!   the output time, as `fluid.obstacle.fx/fy`; 0 without a fluid;
 //! - `obstacle_contacts`: grains within 0.01 r of the obstacle, at the output time;
 //! - `solid_fraction_upstream`: Σ π r² of the grains centred in the band of height
 //!   `upstream_length` just above the obstacle (y from R + r), over the band's area;
@@ -35,7 +40,8 @@ use sablier_framework::config::plugin_params;
 use sablier_framework::model::{CircleSide, GrainSpec, WallMotion, WallShape};
 use sablier_framework::rng::SplitMix64;
 use sablier_framework::{
-    ContactReport, Domain, InputError, Observation, Scenario, SceneBuilder, State, Vec2, WallSpec,
+    ContactReport, Domain, FluidSolver, InputError, Observation, Scenario, SceneBuilder, State,
+    Vec2, WallSpec,
 };
 
 pub use params::{ChannelParams, Zones};
@@ -47,9 +53,13 @@ pub const OBSTACLE: &str = "obstacle";
 pub const WALL: &str = "channel_wall";
 
 /// Column names, in the order `observe` writes them.
-const NAMES: [&str; 8] = [
+const NAMES: [&str; 12] = [
     "channel.drag",
     "channel.lift",
+    "channel.contact_drag",
+    "channel.contact_lift",
+    "channel.fluid_drag",
+    "channel.fluid_lift",
     "channel.obstacle_contacts",
     "channel.solid_fraction_upstream",
     "channel.stream_speed",
@@ -71,6 +81,8 @@ pub struct ObstacleChannel {
     impulse: Vec2,
     duration: f64,
     recycled: u64,
+    /// The fluid's force on the obstacle at the coming output time (`see_fluid`).
+    fluid_force: Vec2,
 }
 
 pub fn build(table: &toml::Table) -> Result<Box<dyn Scenario>, InputError> {
@@ -91,6 +103,7 @@ impl ObstacleChannel {
             impulse: Vec2::zeros(),
             duration: 0.0,
             recycled: 0,
+            fluid_force: Vec2::zeros(),
         })
     }
 
@@ -297,12 +310,18 @@ impl Scenario for ObstacleChannel {
         NAMES.map(String::from).to_vec()
     }
 
+    /// The mesh's hole carries the obstacle's tag (`rectangle-with-hole`, `channel`).
+    fn see_fluid(&mut self, fluid: &mut dyn FluidSolver) {
+        self.fluid_force = fluid.boundary_force(OBSTACLE).unwrap_or_default();
+    }
+
     fn observe(&mut self, state: &State, values: &mut Vec<Observation>) {
         let g = &state.grains;
-        let force = match self.duration > 0.0 {
+        let contact = match self.duration > 0.0 {
             true => self.impulse / self.duration,
             false => Vec2::zeros(),
         };
+        let (fluid, total) = (self.fluid_force, contact + self.fluid_force);
         let live = || (0..g.len()).filter(|&i| !g.lost[i]);
         let parked = live().filter(|&i| self.parked(g.position[i])).count();
         let obstacle = WallShape::Circle {
@@ -323,8 +342,12 @@ impl Scenario for ObstacleChannel {
         let stream_speed = flowing.iter().sum::<f64>() / flowing.len().max(1) as f64;
         values.extend(
             [
-                -force.y,
-                force.x,
+                -total.y,
+                total.x,
+                -contact.y,
+                contact.x,
+                -fluid.y,
+                fluid.x,
                 touching as f64,
                 self.upstream_fraction(state),
                 stream_speed,
@@ -335,6 +358,7 @@ impl Scenario for ObstacleChannel {
             .map(Observation::Number),
         );
         (self.impulse, self.duration, self.recycled) = (Vec2::zeros(), 0.0, 0);
+        self.fluid_force = Vec2::zeros();
     }
 
     /// The interval's sums and whether the stream has started; held and parked grains
@@ -342,7 +366,7 @@ impl Scenario for ObstacleChannel {
     fn save_state(&self) -> Option<Vec<u8>> {
         let mut e = Encoder::default();
         e.bool(self.started);
-        e.vec2s(&[self.impulse]);
+        e.vec2s(&[self.impulse, self.fluid_force]);
         e.f64(self.duration);
         e.u64(self.recycled);
         Some(e.bytes)
@@ -351,7 +375,10 @@ impl Scenario for ObstacleChannel {
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
         let mut d = Decoder::new(bytes);
         self.started = d.bool()?;
-        self.impulse = d.vec2s()?.first().copied().ok_or("no impulse")?;
+        let [impulse, fluid] = d.vec2s()?[..] else {
+            return Err("the impulse and the fluid force".into());
+        };
+        (self.impulse, self.fluid_force) = (impulse, fluid);
         self.duration = d.f64()?;
         self.recycled = d.u64()?;
         d.finish()

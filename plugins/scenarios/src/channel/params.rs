@@ -21,7 +21,7 @@ pub struct ChannelParams {
     pub grain_radius: f64,
     /// Grain density (kg/m³). Default 2500.
     pub density: f64,
-    /// Number of grains N, conserved by the recycling. Default 9500 (the lattice holds
+    /// Number of grains N (0: the fluid alone), conserved by the recycling. Default 9500 (the lattice holds
     /// 9586; MigFlow's `2d_drag` holds about 9,500 once its first step removes the grains
     /// below −0.55 m). Too few, and the dense column no longer reaches the buffer: the
     /// grains fall freely in between and the stream above the obstacle thins.
@@ -169,13 +169,9 @@ impl ChannelParams {
             let message = format!("must be non-negative, got {}", self.settle_time);
             return Err(at("settle_time", message));
         }
-        if self.count == 0 || self.inject_attempts == 0 {
-            let key = if self.count == 0 {
-                "count"
-            } else {
-                "inject_attempts"
-            };
-            return Err(at(key, "must be at least 1".into()));
+        // count = 0 is the fluid alone past the obstacle (the grain-free drag checks).
+        if self.inject_attempts == 0 {
+            return Err(at("inject_attempts", "must be at least 1".into()));
         }
         if self.width < 2.0 * self.obstacle_radius + 4.0 * self.grain_radius {
             return Err(at(

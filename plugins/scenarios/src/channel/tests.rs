@@ -67,7 +67,7 @@ fn bad_keys_name_the_key() {
         ("buffer_min = 0.01", "scenario.buffer_min"),
         ("inject_max = 0.9", "scenario.inject_max"),
         ("width = 0.05", "scenario.width"),
-        ("count = 0", "scenario.count"),
+        ("inject_attempts = 0", "scenario.inject_attempts"),
     ] {
         let error = params(text)
             .err()
