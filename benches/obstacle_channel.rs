@@ -119,9 +119,13 @@ fn run_sablier(variant: &'static str, spin_up: f64, window: f64) -> Row {
         Ok(s) => s.error.unwrap_or(s.status),
         Err(e) => format!("stopped: {e}"),
     };
-    let (start, t0, steps) = mark.expect("the spin-up ends before the run stops");
+    // A run stopped before the window's start times nothing (NaN).
     let (end, t1, end_steps) = last.expect("an output");
-    let wall_time = (end - start).as_secs_f64();
+    let (start, t0, steps) = mark.unwrap_or((end, f64::NAN, end_steps));
+    let wall_time = match t0.is_nan() {
+        true => f64::NAN,
+        false => (end - start).as_secs_f64(),
+    };
     let series = Series::read(&out.join("series.csv"));
     let drag = series.since(spin_up * (1.0 + 1e-9)).numbers("channel.drag");
     println!(
