@@ -22,7 +22,7 @@ pub struct ChannelParams {
     pub grain_radius: f64,
     /// Grain density (kg/m³). Default 2500.
     pub density: f64,
-    /// Number of grains N, conserved by the recycling. Default 9500 (the lattice holds
+    /// Number of grains N (0: the fluid alone), conserved by the recycling. Default 9500 (the lattice holds
     /// 9586; MigFlow's `2d_drag` holds about 9,500 once its first step removes the grains
     /// below −0.55 m). Too few, and the dense column no longer reaches the buffer: the
     /// grains fall freely in between and the stream above the obstacle thins.
@@ -152,7 +152,7 @@ impl ChannelParams {
         check::non_negative("scenario.mu_obstacle", self.mu_obstacle)?;
         check::within("scenario.gap", self.gap, Interval::closed_open(0.0, 1.0))?;
         check::non_negative("scenario.settle_time", self.settle_time)?;
-        check::at_least("scenario.count", self.count, 1)?;
+        // count = 0 is the fluid alone past the obstacle (the grain-free drag checks).
         check::at_least("scenario.inject_attempts", self.inject_attempts, 1)?;
         if self.width < 2.0 * self.obstacle_radius + 4.0 * self.grain_radius {
             return Err(at(
