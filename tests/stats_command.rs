@@ -4,6 +4,7 @@
 
 mod common;
 
+use std::os::unix::process::ExitStatusExt;
 use std::process::{Command, Output};
 
 use sablier::framework::statistics::steady_state;
@@ -55,6 +56,19 @@ fn stats_of_a_run_folder() {
     let short = sablier(&["stats", &out, "--column", "v_slope"]);
     assert_eq!(short.status.code(), Some(0));
     assert!(String::from_utf8_lossy(&short.stderr).contains("v_slope: no statistics"));
+
+    // Piped into a reader that has already gone (`sablier stats … | head`): it ends
+    // by SIGPIPE, as a Unix filter does, and does not panic.
+    let (reader, writer) = std::io::pipe().expect("a pipe");
+    drop(reader);
+    let piped = Command::new(env!("CARGO_BIN_EXE_sablier"))
+        .args(["stats", &out, "--column", "slip"])
+        .stdout(writer)
+        .output()
+        .expect("sablier starts");
+    let stderr = String::from_utf8_lossy(&piped.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(piped.status.signal(), Some(libc::SIGPIPE), "{stderr}");
 
     let missing = sablier(&["stats", &out, "--column", "nope"]);
     assert_eq!(missing.status.code(), Some(2));

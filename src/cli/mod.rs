@@ -72,7 +72,11 @@ enum Command {
 
 /// Parses the command line and runs it with the plugins of `registry`.
 pub fn main(registry: &Registry) -> ExitCode {
-    match Cli::parse().command {
+    let command = Cli::parse().command;
+    if matches!(command, Command::Stats { .. } | Command::Plugins) {
+        signals::default_sigpipe();
+    }
+    match command {
         Command::Run(args) => run_case::run(registry, args),
         Command::Check { case, overrides } => run_case::check(registry, &case, &overrides),
         Command::Compare {

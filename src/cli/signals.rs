@@ -32,3 +32,13 @@ pub fn install() {
 pub fn exit_code() -> u8 {
     (128 + SIGNAL.load(Ordering::SeqCst)) as u8
 }
+
+/// Restores the default action of SIGPIPE (Rust ignores it, so `println!` panics on a
+/// closed pipe): a command that only prints, piped into `head`, then ends quietly as a
+/// Unix filter does. Not for runs, whose outputs must be closed cleanly.
+pub fn default_sigpipe() {
+    // SAFETY: setting a signal's disposition to its default has no preconditions.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
