@@ -311,3 +311,33 @@ fn a_resumed_channel_run_equals_the_uninterrupted_one() {
         .sum();
     assert!(recycled > 0.0, "no recycling before the end");
 }
+
+/// `--set fluid.solver="none"` on the immersed file runs it dry, as a sweep between
+/// the two does: the fluid's keys and the drag law are named as unused on stderr, and
+/// the run is the dry case's, bit for bit.
+#[test]
+fn the_immersed_file_with_the_fluid_off_is_the_dry_case() {
+    let wet = wet_case("channel_fluid_off");
+    let off = wet.with_file_name("out-off");
+    let output = Command::new(env!("CARGO_BIN_EXE_sablier"))
+        .args(["run", wet.to_str().unwrap(), "-q", "--out"])
+        .arg(&off)
+        .args([
+            "--set",
+            "fluid.solver=\"none\"",
+            "--set",
+            "case.end_time=0.2",
+        ])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert_eq!(output.status.code(), Some(0), "{stderr}");
+    assert!(
+        stderr.contains("fluid.solver = \"none\"") && stderr.contains("fluid.mesh"),
+        "{stderr}"
+    );
+    let dry = small_case("channel_fluid_off_dry");
+    let (_, _, dry_out) = common::run(&dry, &["case.end_time=0.2"], "channel_fluid_off_dry_out");
+    let series = |dir: &std::path::Path| std::fs::read(dir.join("series.csv")).unwrap();
+    assert!(series(&off) == series(&dry_out), "the runs differ");
+}

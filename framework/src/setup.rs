@@ -355,6 +355,23 @@ fn build_contact(
     Ok((contact, contact_name))
 }
 
+/// With the fluid switched off (`--set fluid.solver="none"` on an immersed case, as a
+/// sweep between dry and immersed does), its keys and the drag law are not used: said
+/// once on stderr, not refused.
+fn warn_unused_fluid_keys(fluid_table: &toml::Table, drag: bool) {
+    let mut unused: Vec<String> = fluid_table.keys().map(|k| format!("fluid.{k}")).collect();
+    if drag {
+        unused.push("[drag]".into());
+    }
+    if !unused.is_empty() {
+        eprintln!(
+            "warning: fluid.solver = \"none\": no fluid is solved, so {} {} not used",
+            unused.join(", "),
+            if unused.len() == 1 { "is" } else { "are" }
+        );
+    }
+}
+
 fn build_fluid(
     case: &CaseFile,
     state: &State,
@@ -364,18 +381,7 @@ fn build_fluid(
     let mut fluid_table = case.fluid.clone().unwrap_or_default();
     let fluid_name = plugin_name(&mut fluid_table, "fluid", "solver", Some(NO_FLUID))?;
     if fluid_name == NO_FLUID {
-        if !fluid_table.is_empty() {
-            return Err(InputError::at(
-                "fluid",
-                "fluid.solver = \"none\" takes no other keys",
-            ));
-        }
-        if case.drag.is_some() {
-            return Err(InputError::at(
-                "drag",
-                "a drag law has no effect without a fluid (fluid.solver = \"none\")",
-            ));
-        }
+        warn_unused_fluid_keys(&fluid_table, case.drag.is_some());
         return Ok((None, fluid_name));
     }
     let fluid_entry = lookup(&registry.fluid, "fluid.solver", &fluid_name)?;
