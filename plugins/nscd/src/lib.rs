@@ -4,6 +4,7 @@
 mod block;
 mod contacts;
 mod grouping;
+mod least_squares;
 mod newton;
 mod params;
 mod polish;

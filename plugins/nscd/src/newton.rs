@@ -12,16 +12,15 @@
 //!   z_n ≤ 0:           open,  Newton sets p = 0;
 //!   |z_t| ≤ μ z_n:      stick, ρ W Δp = −F on both rows;
 //!   z_t = ±(> μ z_n):   slide, ρ_n W_n Δp = −F_n and p_t + Δp_t = ±μ (p_n + Δp_n);
-//! which is the active-set system of `polish.rs` with these states, so its assembly and
-//! sparse LU give the Newton point. Globalisation (Acary et al. 2018, §5.2): a
+//! which is the active-set system of `polish.rs` with these states. Its least-squares
+//! solution (a Levenberg–Marquardt step, `least_squares.rs`) gives the Newton point: a
+//! hyperstatic packing's system is singular, and may be inconsistent. Globalisation (Acary et al. 2018, §5.2): a
 //! backtracking Armijo line search on the merit ψ = Σ (|F_n| W_nn dt)² + (|F_t| W_tt dt)²
 //! (the squared displacements that the verification measures), and where no step
-//! decreases ψ, a proximal shift λ diag(W) on the system, grown tenfold until one does
+//! decreases ψ, a proximal shift λ diag(AᵀA) on the least-squares problem, grown tenfold until one does
 //! and shrunk after each accepted step. The Newton direction is a descent direction of
 //! ψ for any diagonal weighting, so the line search only fails near a kink of F or
 //! where the shifted system of a singular W is inconsistent.
-
-use faer::sparse::Triplet;
 
 use crate::contacts::{Contact, SolverBody};
 use crate::polish::{ActiveSetSolve, State, clamp_to_laws, closed, reload};
@@ -52,7 +51,7 @@ pub struct NewtonSolve {
     /// The impulses at the current iterate, and at the Newton point.
     start: Vec<(f64, f64)>,
     full: Vec<(f64, f64)>,
-    /// Newton iterations (one sparse LU each) over all solves.
+    /// Newton iterations (one sparse LDLᵀ each) over all solves.
     pub iterations: u64,
 }
 
@@ -210,51 +209,4 @@ impl NewtonSolve {
         }
         None
     }
-}
-
-/// A linear system's entries, right-hand side and diagonal scale.
-pub(crate) type System<'a> = (
-    &'a mut Vec<Triplet<usize, usize, f64>>,
-    &'a mut Vec<f64>,
-    &'a mut Vec<f64>,
-);
-
-/// Replaces the system A x = r (`triplets`, duplicates summed; `rhs`) by its normal
-/// equations AᵀA x = Aᵀ r, and `diagonal` by diag(AᵀA): a Levenberg–Marquardt step.
-/// Where a hyperstatic packing's closed constraints cannot all hold (W singular, r
-/// outside its range), the shifted system's step grows as the part of r outside the
-/// range over the shift (0.6 m against a tolerance of 5e-8 m, in the settled bed); the
-/// least-squares step leaves that part of r as a residual instead.
-pub(crate) fn normal_equations(
-    (triplets, rhs, diagonal): System<'_>,
-    rows: &mut Vec<Triplet<usize, usize, f64>>,
-    unknowns: usize,
-) {
-    rows.clone_from(triplets);
-    rows.sort_unstable_by_key(|t| (t.row, t.col));
-    // Duplicates summed first: each product is then formed once.
-    rows.dedup_by(|b, a| {
-        let same = a.row == b.row && a.col == b.col;
-        if same {
-            a.val += b.val;
-        }
-        same
-    });
-    triplets.clear();
-    let mut projected = vec![0.0; unknowns];
-    diagonal.clear();
-    diagonal.resize(unknowns, 0.0);
-    for row in rows.chunk_by(|a, b| a.row == b.row) {
-        let r = rhs[row[0].row];
-        for a in row {
-            projected[a.col] += a.val * r;
-            for b in row {
-                triplets.push(Triplet::new(a.col, b.col, a.val * b.val));
-            }
-        }
-    }
-    for t in triplets.iter().filter(|t| t.row == t.col) {
-        diagonal[t.row] += t.val;
-    }
-    *rhs = projected;
 }

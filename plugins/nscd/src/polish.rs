@@ -22,7 +22,7 @@ use faer::{Conj, MatMut, Par};
 use sablier_framework::model::perp;
 
 use crate::contacts::{Contact, SolverBody};
-use crate::newton::normal_equations;
+use crate::least_squares::LeastSquares;
 use crate::solver::{apply_impulses, contact_velocity};
 
 /// Relative diagonal shift ε that makes a hyperstatic system solvable. The system is
@@ -66,10 +66,10 @@ pub struct ActiveSetSolve {
     pub(crate) saved: Vec<(f64, f64)>,
     /// Proximal shift added to `HYPERSTATIC_SHIFT` by the Newton solve's globalisation.
     pub(crate) proximal: f64,
-    /// Solve the least-squares problem of the system (its normal equations) instead.
+    /// Solve the least-squares problem of the system instead (`least_squares.rs`).
     pub(crate) least_squares: bool,
-    /// The system's entries sorted by row, for its normal equations.
-    rows: Vec<Triplet<usize, usize, f64>>,
+    /// The least-squares solve of the system, for the Newton solve.
+    pub(crate) least_squares_solve: LeastSquares,
     numeric: NumericLu<usize, f64>,
     /// The right-hand side and a refinement step of the last solve.
     rhs: Vec<f64>,
@@ -365,8 +365,9 @@ impl ActiveSetSolve {
     /// Factorises the assembled system and solves it in place of `solution`.
     fn factor_and_solve(&mut self, unknowns: usize) -> bool {
         if self.least_squares {
-            let system = (&mut self.triplets, &mut self.solution, &mut self.diagonal);
-            normal_equations(system, &mut self.rows, unknowns);
+            let shift = HYPERSTATIC_SHIFT + self.proximal;
+            let (a, x) = (&self.triplets, &mut self.solution);
+            return self.least_squares_solve.solve(a, x, shift, REFINEMENTS);
         }
         let unshifted = self.triplets.len();
         self.rhs.clone_from(&self.solution);

@@ -1,0 +1,203 @@
+//! The Levenberg–Marquardt step of the Newton solve: min |A x − r|² + |S^½ x|², with
+//! S = s diag(AᵀA), solved through the augmented system (Björck 1996, "Numerical Methods
+//! for Least Squares Problems", §2.5)
+//!   [ I   A ] [y]   [r]
+//!   [ Aᵀ −S ] [x] = [0],      y = r − A x,   (AᵀA + S) x = Aᵀ r,
+//! which is symmetric quasi-definite, so it has an LDLᵀ factorisation for any symmetric
+//! ordering without pivoting (Vanderbei 1995). Its factor keeps the sparsity of A, where
+//! AᵀA couples every pair of contacts two grains apart: on the 400 grains of
+//! `cases/stress/large_dt.toml` the normal equations had 7× A's entries and their LU
+//! was most of the solve's time. The symbolic analysis (AMD ordering, elimination tree)
+//! is kept while the pattern of the system does not change: between the Newton
+//! iterations and the steps of a bed at rest, the states and contacts stay the same.
+
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Conj, MatMut, Par, Side};
+
+/// Workspace of the least-squares solve, kept between solves.
+#[derive(Default)]
+pub struct LeastSquares {
+    triplets: Vec<Triplet<usize, usize, f64>>,
+    /// The pattern the symbolic analysis was made for (column pointers, row indices).
+    pattern: (Vec<usize>, Vec<usize>),
+    symbolic: Option<SymbolicCholesky<usize>>,
+    factor: Vec<f64>,
+    /// The augmented right-hand side, and a refinement residual (unknowns).
+    augmented: Vec<f64>,
+    residual: Vec<f64>,
+    /// Symbolic analyses and numeric factorisations over all solves.
+    pub analyses: u64,
+    pub factorisations: u64,
+}
+
+/// The augmented matrix's lower triangle (unknowns m..m+n hold x) and the diagonal
+/// weights diag(AᵀA), from A's entries (duplicates summed).
+fn augmented_matrix(
+    triplets: &mut Vec<Triplet<usize, usize, f64>>,
+    a: &[Triplet<usize, usize, f64>],
+    n: usize,
+) -> Option<SparseColMat<usize, f64>> {
+    triplets.clear();
+    triplets.extend((0..n).map(|i| Triplet::new(i, i, 1.0)));
+    // Aᵀ's block, below the diagonal: A(i, j) at (n + j, i).
+    triplets.extend(a.iter().map(|t| Triplet::new(n + t.col, t.row, t.val)));
+    // −S's place, set once the column weights are known.
+    triplets.extend((0..n).map(|j| Triplet::new(n + j, n + j, 0.0)));
+    SparseColMat::try_new_from_triplets(2 * n, 2 * n, triplets).ok()
+}
+
+/// y ← A x (`forward`) or x ← Aᵀ y, through the augmented matrix's Aᵀ block.
+fn apply(matrix: &SparseColMat<usize, f64>, n: usize, x: &[f64], y: &mut [f64], forward: bool) {
+    y.fill(0.0);
+    let (ptr, rows, vals) = (
+        matrix.symbolic().col_ptr(),
+        matrix.symbolic().row_idx(),
+        matrix.val(),
+    );
+    for i in 0..n {
+        for k in ptr[i]..ptr[i + 1] {
+            let (r, v) = (rows[k], vals[k]);
+            if r >= n {
+                match forward {
+                    true => y[i] += v * x[r - n],
+                    false => y[r - n] += v * x[i],
+                }
+            }
+        }
+    }
+}
+
+impl LeastSquares {
+    /// Solves the shifted least-squares problem of the square system A x = `rhs` (A's
+    /// entries `a`, duplicates summed) with S = `shift` diag(AᵀA); `rhs` becomes x, refined
+    /// `refinements` times against the unshifted normal equations while that residual
+    /// falls fourfold. False if the factorisation fails or x is not finite.
+    pub fn solve(
+        &mut self,
+        a: &[Triplet<usize, usize, f64>],
+        rhs: &mut [f64],
+        shift: f64,
+        refinements: usize,
+    ) -> bool {
+        let n = rhs.len();
+        let Some(mut matrix) = augmented_matrix(&mut self.triplets, a, n) else {
+            return false;
+        };
+        let mut weights = vec![0.0; n];
+        let (ptr, rows) = (matrix.symbolic().col_ptr(), matrix.symbolic().row_idx());
+        for (&r, &v) in rows.iter().zip(matrix.val()).take(ptr[n]) {
+            if r >= n {
+                weights[r - n] += v * v;
+            }
+        }
+        self.set_shift(&mut matrix, &weights, shift, n);
+        if !self.analyse(&matrix) {
+            return false;
+        }
+        let Some(symbolic) = self.symbolic.as_ref() else {
+            return false;
+        };
+        self.factorisations += 1;
+        let requirement = symbolic
+            .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default())
+            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
+        let Ok(mut scratch) = MemBuffer::try_new(requirement) else {
+            return false;
+        };
+        self.factor.resize(symbolic.len_val(), 0.0);
+        let Ok(ldlt) = symbolic.factorize_numeric_ldlt(
+            &mut self.factor,
+            matrix.as_ref(),
+            Side::Lower,
+            LdltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut scratch),
+            Default::default(),
+        ) else {
+            return false;
+        };
+        let mut solve = |z: &mut [f64]| {
+            ldlt.solve_in_place_with_conj(
+                Conj::No,
+                MatMut::from_column_major_slice_mut(z, 2 * n, 1),
+                Par::Seq,
+                MemStack::new(&mut scratch),
+            )
+        };
+        let (augmented, residual) = (&mut self.augmented, &mut self.residual);
+        augmented.clear();
+        augmented.extend_from_slice(rhs);
+        augmented.resize(2 * n, 0.0);
+        solve(augmented);
+        let mut x = augmented[n..].to_vec();
+        // Refinement of (AᵀA + S) x = Aᵀ r against AᵀA x = Aᵀ r, as in `polish.rs`: the
+        // correction solves K [y; dx] = [0; −g] with g = Aᵀ (r − A x).
+        let mut last = f64::INFINITY;
+        residual.resize(n, 0.0);
+        let mut product = vec![0.0; n];
+        for _ in 0..refinements {
+            apply(&matrix, n, &x, &mut product, true);
+            for (p, r) in product.iter_mut().zip(rhs.iter()) {
+                *p = r - *p;
+            }
+            apply(&matrix, n, &product, residual, false);
+            let size = residual.iter().map(|g| g * g).sum::<f64>();
+            // A NaN size fails the test too.
+            if size.partial_cmp(&(0.25 * last)) != Some(std::cmp::Ordering::Less) {
+                break;
+            }
+            last = size;
+            augmented.clear();
+            augmented.resize(n, 0.0);
+            augmented.extend(residual.iter().map(|g| -g));
+            solve(augmented);
+            for (xi, dx) in x.iter_mut().zip(&augmented[n..]) {
+                *xi += dx;
+            }
+        }
+        rhs.copy_from_slice(&x);
+        rhs.iter().all(|v| v.is_finite())
+    }
+
+    /// Writes −`shift` × `weights` on the x block's diagonal (the first entry of each of
+    /// its columns, the lower triangle's rows being sorted).
+    fn set_shift(
+        &self,
+        matrix: &mut SparseColMat<usize, f64>,
+        weights: &[f64],
+        shift: f64,
+        n: usize,
+    ) {
+        let ptr = matrix.symbolic().col_ptr().to_vec();
+        let vals = matrix.val_mut();
+        for (j, w) in weights.iter().enumerate() {
+            vals[ptr[n + j]] = -shift * w;
+        }
+    }
+
+    /// Makes the symbolic analysis of `matrix`'s pattern unless the kept one is of it.
+    fn analyse(&mut self, matrix: &SparseColMat<usize, f64>) -> bool {
+        let (ptr, rows) = (matrix.symbolic().col_ptr(), matrix.symbolic().row_idx());
+        if self.symbolic.is_some() && self.pattern.0 == ptr && self.pattern.1 == rows {
+            return true;
+        }
+        self.symbolic = None;
+        self.analyses += 1;
+        let Ok(symbolic) = factorize_symbolic_cholesky(
+            matrix.symbolic(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            CholeskySymbolicParams::default(),
+        ) else {
+            return false;
+        };
+        self.pattern = (ptr.to_vec(), rows.to_vec());
+        self.symbolic = Some(symbolic);
+        true
+    }
+}
