@@ -14,10 +14,15 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
 use faer::sparse::linalg::cholesky::{
-    CholeskySymbolicParams, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LdltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Conj, MatMut, Par, Side};
+
+/// The largest change of an entry, relative to the largest entry, for which the factor
+/// of the last matrix serves the next one.
+const REUSE: f64 = 1e-6;
 
 /// Workspace of the least-squares solve, kept between solves.
 #[derive(Default)]
@@ -27,6 +32,8 @@ pub struct LeastSquares {
     pattern: (Vec<usize>, Vec<usize>),
     symbolic: Option<SymbolicCholesky<usize>>,
     factor: Vec<f64>,
+    /// The entries of the matrix `factor` is of; empty if none.
+    factored: Vec<f64>,
     /// The augmented right-hand side, and a refinement residual (unknowns).
     augmented: Vec<f64>,
     residual: Vec<f64>,
@@ -96,31 +103,18 @@ impl LeastSquares {
             }
         }
         self.set_shift(&mut matrix, &weights, shift, n);
-        if !self.analyse(&matrix) {
+        if !self.analyse(&matrix) || !self.factorise(&matrix) {
             return false;
         }
         let Some(symbolic) = self.symbolic.as_ref() else {
             return false;
         };
-        self.factorisations += 1;
-        let requirement = symbolic
-            .factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default())
-            .or(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq));
-        let Ok(mut scratch) = MemBuffer::try_new(requirement) else {
+        let Ok(mut scratch) =
+            MemBuffer::try_new(symbolic.solve_in_place_scratch::<f64>(1, Par::Seq))
+        else {
             return false;
         };
-        self.factor.resize(symbolic.len_val(), 0.0);
-        let Ok(ldlt) = symbolic.factorize_numeric_ldlt(
-            &mut self.factor,
-            matrix.as_ref(),
-            Side::Lower,
-            LdltRegularization::default(),
-            Par::Seq,
-            MemStack::new(&mut scratch),
-            Default::default(),
-        ) else {
-            return false;
-        };
+        let ldlt = LdltRef::new(symbolic, &self.factor);
         let mut solve = |z: &mut [f64]| {
             ldlt.solve_in_place_with_conj(
                 Conj::No,
@@ -136,7 +130,8 @@ impl LeastSquares {
         solve(augmented);
         let mut x = augmented[n..].to_vec();
         // Refinement of (AᵀA + S) x = Aᵀ r against AᵀA x = Aᵀ r, as in `polish.rs`: the
-        // correction solves K [y; dx] = [0; −g] with g = Aᵀ (r − A x).
+        // correction solves K [y; dx] = [0; −g] with g = Aᵀ (r − A x). It also corrects
+        // a factor kept from a slightly different K.
         let mut last = f64::INFINITY;
         residual.resize(n, 0.0);
         let mut product = vec![0.0; n];
@@ -164,6 +159,47 @@ impl LeastSquares {
         rhs.iter().all(|v| v.is_finite())
     }
 
+    /// The numeric LDLᵀ of `matrix`, unless the kept factor is of a matrix of the same
+    /// pattern whose entries all lie within `REUSE` of these (relative to the largest):
+    /// at rest, consecutive steps' systems differ by round-off, and the refinement
+    /// absorbs the difference.
+    fn factorise(&mut self, matrix: &SparseColMat<usize, f64>) -> bool {
+        let values = matrix.val();
+        let scale = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let close = self.factored.len() == values.len()
+            && values
+                .iter()
+                .zip(&self.factored)
+                .all(|(v, w)| (v - w).abs() <= REUSE * scale);
+        if close {
+            return true;
+        }
+        self.factored.clear();
+        let Some(symbolic) = self.symbolic.as_ref() else {
+            return false;
+        };
+        self.factorisations += 1;
+        let requirement =
+            symbolic.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default());
+        let Ok(mut scratch) = MemBuffer::try_new(requirement) else {
+            return false;
+        };
+        self.factor.resize(symbolic.len_val(), 0.0);
+        let factored = symbolic.factorize_numeric_ldlt(
+            &mut self.factor,
+            matrix.as_ref(),
+            Side::Lower,
+            LdltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut scratch),
+            Default::default(),
+        );
+        if factored.is_ok() {
+            self.factored.extend_from_slice(values);
+        }
+        factored.is_ok()
+    }
+
     /// Writes −`shift` × `weights` on the x block's diagonal (the first entry of each of
     /// its columns, the lower triangle's rows being sorted).
     fn set_shift(
@@ -187,6 +223,7 @@ impl LeastSquares {
             return true;
         }
         self.symbolic = None;
+        self.factored.clear();
         self.analyses += 1;
         let Ok(symbolic) = factorize_symbolic_cholesky(
             matrix.symbolic(),

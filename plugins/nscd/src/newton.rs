@@ -41,6 +41,17 @@ const ARMIJO: f64 = 1e-4;
 /// The shortest step of the line search.
 const MIN_STEP: f64 = 1.0 / 256.0;
 
+/// A full Newton step that leaves more than this share of ψ, with every correction
+/// below `FLOOR_FRACTION` of the tolerance, has reached round-off: at rest in
+/// `cases/box_pile.toml` steps from 5e-17 m kept 0.9996 of ψ at 3.4e-17 m (10⁻¹⁰ of
+/// the tolerance is 1e-17 m there), and each further iteration was a wasted
+/// factorisation.
+const STAGNATION: f64 = 0.5;
+const FLOOR_FRACTION: f64 = 1e-6;
+
+/// A step whose corrections are within this factor of the last floor reached is solved.
+const FLOOR_MARGIN: f64 = 4.0;
+
 /// The first proximal shift (relative to diag W), and the largest before giving up.
 const PROXIMAL_START: f64 = 1e-6;
 const PROXIMAL_MAX: f64 = 1e2;
@@ -51,8 +62,10 @@ pub struct NewtonSolve {
     /// The impulses at the current iterate, and at the Newton point.
     start: Vec<(f64, f64)>,
     full: Vec<(f64, f64)>,
-    /// Newton iterations (one sparse LDLᵀ each) over all solves.
+    /// Newton iterations (one sparse factorisation each) over all solves.
     pub iterations: u64,
+    /// The round-off floor (m) at which the last stagnating solve stopped; 0 if none.
+    pub floor: f64,
 }
 
 /// ψ and the largest local correction (m) at the current velocities.
@@ -114,12 +127,19 @@ impl NewtonSolve {
     /// True if no local correction at the current velocities exceeds the Newton
     /// solve's target: a step warm-started from an exact solve at rest needs none.
     pub fn already_solved(
+        &self,
         contacts: &[Contact],
         bodies: &[SolverBody],
         tolerance: f64,
         frictionless: bool,
     ) -> bool {
-        merit(contacts, bodies, frictionless).1 <= TARGET_FRACTION * tolerance
+        merit(contacts, bodies, frictionless).1 <= self.target(tolerance)
+    }
+
+    /// The largest correction (m) a solve stops at: `TARGET_FRACTION` of the tolerance,
+    /// or near the round-off floor last reached where that is larger.
+    fn target(&self, tolerance: f64) -> f64 {
+        (TARGET_FRACTION * tolerance).max(FLOOR_MARGIN * self.floor)
     }
 
     /// Solves the step's contact problem from the impulses `contacts` hold (and the
@@ -142,7 +162,7 @@ impl NewtonSolve {
         active.proximal = 0.0;
         active.least_squares = true;
         for _ in 0..MAX_NEWTON {
-            if largest <= TARGET_FRACTION * tolerance {
+            if largest <= self.target(tolerance) {
                 break;
             }
             self.iterations += 1;
@@ -154,9 +174,20 @@ impl NewtonSolve {
                 impulses(contacts, &mut self.full);
                 accepted = self.line_search(contacts, bodies, free, psi, frictionless);
             }
+            if std::env::var_os("NWDBG").is_some() {
+                eprintln!(
+                    "NWDBG iter solved={} acc={:?} prev={:e} prox={:e}",
+                    solved, accepted, largest, active.proximal
+                );
+            }
             match accepted {
-                Some((p, l)) => {
+                Some((p, l, step)) => {
+                    let stagnated = step == 1.0 && p > STAGNATION * psi;
                     (psi, largest) = (p, l);
+                    if stagnated && largest <= FLOOR_FRACTION * tolerance {
+                        self.floor = largest;
+                        break;
+                    }
                     active.proximal = if active.proximal > PROXIMAL_START {
                         0.1 * active.proximal
                     } else {
@@ -180,6 +211,18 @@ impl NewtonSolve {
         active.least_squares = false;
         clamp_to_laws(contacts);
         reload(contacts, bodies, free);
+        if std::env::var_os("NWDBG").is_some() {
+            eprintln!(
+                "NWDBG end largest={:e} tol={:e} contacts={} it={} an={} fa={} floor={:e}",
+                merit(contacts, bodies, frictionless).1,
+                tolerance,
+                contacts.len(),
+                self.iterations,
+                active.least_squares_solve.analyses,
+                active.least_squares_solve.factorisations,
+                self.floor
+            );
+        }
         if merit(contacts, bodies, frictionless).1 <= tolerance {
             return true;
         }
@@ -187,8 +230,9 @@ impl NewtonSolve {
         false
     }
 
-    /// Backtracks from the Newton point towards the current iterate; the merit and the
-    /// largest correction of the step accepted, which the contacts then hold.
+    /// Backtracks from the Newton point towards the current iterate; the merit, the
+    /// largest correction and the length of the step accepted, which the contacts then
+    /// hold.
     fn line_search(
         &self,
         contacts: &mut [Contact],
@@ -196,14 +240,14 @@ impl NewtonSolve {
         free: &[SolverBody],
         psi: f64,
         frictionless: bool,
-    ) -> Option<(f64, f64)> {
+    ) -> Option<(f64, f64, f64)> {
         let mut step = 1.0;
         while step >= MIN_STEP {
             set_between(contacts, &self.start, &self.full, step);
             reload(contacts, bodies, free);
             let (trial, largest) = merit(contacts, bodies, frictionless);
             if trial <= (1.0 - 2.0 * ARMIJO * step) * psi {
-                return Some((trial, largest));
+                return Some((trial, largest, step));
             }
             step *= 0.5;
         }

@@ -3,7 +3,6 @@
 //! result is kept only if the verification accepts it.
 
 use super::{MAX_POLISH_BACKOFF, Nscd};
-use crate::newton::NewtonSolve;
 
 impl Nscd {
     pub(super) fn record_polish(&mut self, solved: bool) {
@@ -30,8 +29,12 @@ impl Nscd {
     /// resting pile from 27 % to 14 %, at 10× the wall time: its failed solves on
     /// flowing beds cost up to 20 factorisations each.)
     pub(super) fn polish(&mut self, frictionless: bool, newton: bool) -> bool {
-        let (contacts, bodies) = (&self.set.contacts, &self.bodies);
-        if NewtonSolve::already_solved(contacts, bodies, self.settings.tolerance, frictionless) {
+        let (contacts, bodies, tolerance) =
+            (&self.set.contacts, &self.bodies, self.settings.tolerance);
+        if self
+            .newton
+            .already_solved(contacts, bodies, tolerance, frictionless)
+        {
             return self.verify(frictionless);
         }
         if self.newton_first && newton {

@@ -1,5 +1,5 @@
-//! What one solve hands the next, for a checkpoint: the warm-start impulses and the
-//! polish back-off. A resumed run then solves its next step exactly as the
+//! What one solve hands the next, for a checkpoint: the warm-start impulses, the
+//! polish back-off and the Newton solve's round-off floor. A resumed run then solves its next step exactly as the
 //! uninterrupted one (`tests/resume.rs`).
 
 use sablier_framework::checkpoint::codec::{Decoder, Encoder};
@@ -15,6 +15,7 @@ impl Nscd {
         e.u64(self.steps_to_polish as u64);
         e.bool(self.newton_first);
         e.u64(self.polished_solves);
+        e.f64(self.newton.floor);
         e.bytes
     }
 
@@ -26,12 +27,17 @@ impl Nscd {
         let steps_to_polish = counter(d.u64()?)?;
         let newton_first = d.bool()?;
         let polished_solves = d.u64()?;
+        let floor = d.f64()?;
+        if !(floor >= 0.0 && floor.is_finite()) {
+            return Err(format!("Newton round-off floor {floor}"));
+        }
         d.finish()?;
         self.warm = warm;
         self.polish_wait = polish_wait;
         self.steps_to_polish = steps_to_polish;
         self.newton_first = newton_first;
         self.polished_solves = polished_solves;
+        self.newton.floor = floor;
         Ok(())
     }
 }
