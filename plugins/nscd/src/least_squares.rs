@@ -28,6 +28,11 @@ const REUSE: f64 = 1e-6;
 #[derive(Default)]
 pub struct LeastSquares {
     triplets: Vec<Triplet<usize, usize, f64>>,
+    /// The last augmented matrix, the (row, column) of each of A's entries it was made
+    /// from, and the slot of its value.
+    assembled: Option<SparseColMat<usize, f64>>,
+    keys: Vec<(usize, usize)>,
+    slots: Vec<usize>,
     /// The pattern the symbolic analysis was made for (column pointers, row indices).
     pattern: (Vec<usize>, Vec<usize>),
     symbolic: Option<SymbolicCholesky<usize>>,
@@ -92,7 +97,7 @@ impl LeastSquares {
         refinements: usize,
     ) -> bool {
         let n = rhs.len();
-        let Some(mut matrix) = augmented_matrix(&mut self.triplets, a, n) else {
+        let Some(mut matrix) = self.assemble(a, n) else {
             return false;
         };
         let mut weights = vec![0.0; n];
@@ -156,7 +161,44 @@ impl LeastSquares {
             }
         }
         rhs.copy_from_slice(&x);
+        self.assembled = Some(matrix);
         rhs.iter().all(|v| v.is_finite())
+    }
+
+    /// The augmented matrix of A's entries `a`: where they come in the order of the last
+    /// matrix's (the same states and contacts), their values are scattered into its
+    /// slots, without the sort of a new assembly.
+    fn assemble(
+        &mut self,
+        a: &[Triplet<usize, usize, f64>],
+        n: usize,
+    ) -> Option<SparseColMat<usize, f64>> {
+        let kept = self.assembled.take().filter(|m| m.nrows() == 2 * n);
+        let same = self.keys.len() == a.len()
+            && a.iter()
+                .zip(&self.keys)
+                .all(|(t, &key)| (t.row, t.col) == key);
+        if let (Some(mut matrix), true) = (kept, same) {
+            let values = matrix.val_mut();
+            self.slots.iter().for_each(|&slot| values[slot] = 0.0);
+            for (t, &slot) in a.iter().zip(&self.slots) {
+                values[slot] += t.val;
+            }
+            return Some(matrix);
+        }
+        let matrix = augmented_matrix(&mut self.triplets, a, n)?;
+        let (ptr, rows) = (matrix.symbolic().col_ptr(), matrix.symbolic().row_idx());
+        // A(i, j) sits in column i, at row n + j.
+        let slot = |t: &Triplet<usize, usize, f64>| {
+            let (start, end) = (ptr[t.row], ptr[t.row + 1]);
+            rows[start..end]
+                .binary_search(&(n + t.col))
+                .ok()
+                .map(|k| start + k)
+        };
+        self.slots = a.iter().map(slot).collect::<Option<Vec<_>>>()?;
+        self.keys = a.iter().map(|t| (t.row, t.col)).collect();
+        Some(matrix)
     }
 
     /// The numeric LDLᵀ of `matrix`, unless the kept factor is of a matrix of the same

@@ -52,6 +52,14 @@ const FLOOR_FRACTION: f64 = 1e-6;
 /// A step whose corrections are within this factor of the last floor reached is solved.
 const FLOOR_MARGIN: f64 = 4.0;
 
+/// The solve gives up after `MAX_DAMPED` iterations running whose step was at most
+/// `DAMPED` or failed: there the Newton direction is far from the solution's (a
+/// flowing or rearranging bed). In `cases/settled_bed.toml` (2 s) every failed solve
+/// began with such steps, and of 176 successful solves one began with one (1/128, then
+/// 1/8); in the 500-grain `drop_block.toml` all 24 solves failed after 6 such steps.
+const DAMPED: f64 = 1.0 / 32.0;
+const MAX_DAMPED: usize = 2;
+
 /// The first proximal shift (relative to diag W), and the largest before giving up.
 const PROXIMAL_START: f64 = 1e-6;
 const PROXIMAL_MAX: f64 = 1e2;
@@ -161,6 +169,7 @@ impl NewtonSolve {
         active.list_sides(contacts, bodies.len() - 1);
         active.proximal = 0.0;
         active.least_squares = true;
+        let mut damped = 0;
         for _ in 0..MAX_NEWTON {
             if largest <= self.target(tolerance) {
                 break;
@@ -174,60 +183,55 @@ impl NewtonSolve {
                 impulses(contacts, &mut self.full);
                 accepted = self.line_search(contacts, bodies, free, psi, frictionless);
             }
-            if std::env::var_os("NWDBG").is_some() {
-                eprintln!(
-                    "NWDBG iter solved={} acc={:?} prev={:e} prox={:e}",
-                    solved, accepted, largest, active.proximal
-                );
-            }
-            match accepted {
+            let step = accepted.map_or(0.0, |(_, _, step)| step);
+            damped = if step <= DAMPED { damped + 1 } else { 0 };
+            let go_on = match accepted {
                 Some((p, l, step)) => {
-                    let stagnated = step == 1.0 && p > STAGNATION * psi;
-                    (psi, largest) = (p, l);
-                    if stagnated && largest <= FLOOR_FRACTION * tolerance {
-                        self.floor = largest;
-                        break;
-                    }
-                    active.proximal = if active.proximal > PROXIMAL_START {
-                        0.1 * active.proximal
-                    } else {
-                        0.0
-                    };
+                    self.accept(active, (&mut psi, &mut largest), (p, l, step), tolerance)
                 }
                 None => {
                     set_between(contacts, &self.start, &self.start, 0.0);
                     reload(contacts, bodies, free);
-                    if largest <= tolerance {
-                        break;
-                    }
                     active.proximal = (10.0 * active.proximal).max(PROXIMAL_START);
-                    if active.proximal > PROXIMAL_MAX {
-                        break;
-                    }
+                    largest > tolerance && active.proximal <= PROXIMAL_MAX
                 }
+            };
+            if !go_on || damped >= MAX_DAMPED {
+                break;
             }
         }
         active.proximal = 0.0;
         active.least_squares = false;
         clamp_to_laws(contacts);
         reload(contacts, bodies, free);
-        if std::env::var_os("NWDBG").is_some() {
-            eprintln!(
-                "NWDBG end largest={:e} tol={:e} contacts={} it={} an={} fa={} floor={:e}",
-                merit(contacts, bodies, frictionless).1,
-                tolerance,
-                contacts.len(),
-                self.iterations,
-                active.least_squares_solve.analyses,
-                active.least_squares_solve.factorisations,
-                self.floor
-            );
-        }
         if merit(contacts, bodies, frictionless).1 <= tolerance {
             return true;
         }
         active.restore(contacts, bodies, free);
         false
+    }
+
+    /// Takes an accepted step's merit ψ and largest correction; false at the round-off
+    /// floor, where the solve stops. The proximal shift shrinks after each step.
+    fn accept(
+        &mut self,
+        active: &mut ActiveSetSolve,
+        (psi, largest): (&mut f64, &mut f64),
+        (p, l, step): (f64, f64, f64),
+        tolerance: f64,
+    ) -> bool {
+        let stagnated = step == 1.0 && p > STAGNATION * *psi;
+        (*psi, *largest) = (p, l);
+        if stagnated && l <= FLOOR_FRACTION * tolerance {
+            self.floor = l;
+            return false;
+        }
+        active.proximal = if active.proximal > PROXIMAL_START {
+            0.1 * active.proximal
+        } else {
+            0.0
+        };
+        true
     }
 
     /// Backtracks from the Newton point towards the current iterate; the merit, the
