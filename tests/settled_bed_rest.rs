@@ -1,17 +1,17 @@
 //! The settled bed of `cases/settled_bed.toml` (1 mm grains, solid fraction 0.77, fluid
-//! step 1e-2 s) comes to rest with `contact.nscd.newton = true`, which the case sets, for
-//! ρ_p / ρ_f = 1.1 and 1000 (issue "coupling", Stability). It is not the default yet: its
-//! factorisations cost 4–11× the wall time on dry drums and piles. Gauss–Seidel alone
-//! (the default) stops within its tolerance on every step
-//! and leaves the grains jiggling at about tolerance / dt: 1.2e-5 m/s (ratio 1.1) and
-//! 4.6e-5 m/s with a kinetic energy that grows (ratio 1000), at 2 s. The active-set
-//! polish fails on this hyperstatic frictional bed (its state switches cycle), and the
-//! Newton solve of `plugins/nscd/src/newton.rs` finishes those steps.
+//! step 1e-2 s) comes to rest, grains and fluid, for ρ_p / ρ_f = 1.1 and 1000 (issue
+//! "coupling", Stability), at the defaults. Gauss–Seidel alone (`contact.nscd.newton =
+//! false`) stops within its tolerance on every step and leaves the grains jiggling at
+//! about tolerance / dt: 1.2e-5 m/s (ratio 1.1) and 4.6e-5 m/s with a kinetic energy
+//! that grows (ratio 1000), at 2 s. The active-set polish fails on this hyperstatic
+//! frictional bed (its state switches cycle), and the Newton solve of
+//! `plugins/nscd/src/newton.rs` finishes those steps.
 //!
-//! The run is 2 s: the bed settles within about 1.3 s. The fluid speed is not asserted
-//! here: the clear water above the bed decays viscously over several seconds, and
-//! reaches 1e-6 m/s at 6.5 s (ratio 1.1) and 9 s (ratio 1000) in a run of
-//! `cases/settled_bed.toml --set case.end_time=10`, which takes minutes.
+//! The bed settles within about 1.3 s; the fluid comes to rest more slowly, its largest
+//! speed falling by about e every 1.1 s: below 1e-6 m/s from 6.5 s (ratio 1.1) and
+//! 8.7 s (ratio 1000). The runs are 8 s and 10 s, and the fluid is checked at their end.
+//! (A box with 2 mm of clear water instead of 12 mm decays as slowly at ratio 1.1, so
+//! the slow part is not the clear layer's viscous decay.)
 
 mod common;
 
@@ -22,8 +22,8 @@ use common::{case, run};
 /// factor of 2–3 below 1e-23 J; at ratio 1000 it fell at every output to 3e-28 J.
 const FLOOR: f64 = 1e-19;
 
-fn settled_bed_comes_to_rest(density: &str, label: &str) {
-    let overrides = ["case.end_time=2", density];
+fn settled_bed_comes_to_rest(density: &str, end: &str, label: &str) {
+    let overrides = [end, density];
     let (summary, series, _) = run(&case("settled_bed.toml"), &overrides, label);
     assert_eq!(summary.status, "completed", "{:?}", summary.error);
     assert_eq!(summary.grains_lost, 0);
@@ -46,14 +46,19 @@ fn settled_bed_comes_to_rest(density: &str, label: &str) {
     }
     let last = speed.last().copied().unwrap_or(f64::NAN);
     assert!(last < 1e-7, "{density}: grains at {last:e} m/s at the end");
+    let fluid = series.numbers("fluid.max_speed");
+    let last = fluid.last().copied().unwrap_or(f64::NAN);
+    assert!(last < 1e-6, "{density}: fluid at {last:e} m/s at the end");
 }
 
 #[test]
 fn a_light_settled_bed_comes_to_rest() {
-    settled_bed_comes_to_rest("generate[0].density=1100", "settled_bed_rest_1100");
+    let end = "case.end_time=8";
+    settled_bed_comes_to_rest("generate[0].density=1100", end, "settled_bed_rest_1100");
 }
 
 #[test]
 fn a_heavy_settled_bed_comes_to_rest() {
-    settled_bed_comes_to_rest("generate[0].density=1e6", "settled_bed_rest_1e6");
+    let end = "case.end_time=10";
+    settled_bed_comes_to_rest("generate[0].density=1e6", end, "settled_bed_rest_1e6");
 }

@@ -46,11 +46,9 @@ pub struct NscdParams {
     pub sweeps: Sweeps,
     /// Finish a quiet step that Gauss–Seidel has converged, and whose active-set polish
     /// fails, with the globalised semismooth Newton solve (`newton.rs`): a resting
-    /// hyperstatic bed then rests exactly (`tests/settled_bed_rest.rs`). Each solve
-    /// costs a few sparse factorisations: 4–11× the wall time of the drum, the resting
-    /// pile and `large_dt`, so it is off until its factorisation is reused.
-    /// Default: false.
-    #[serde(default)]
+    /// hyperstatic bed then rests exactly (`tests/settled_bed_rest.rs`); without it such
+    /// a bed jiggles at about tolerance / dt. Default: true.
+    #[serde(default = "default_newton")]
     pub newton: bool,
 }
 
@@ -115,6 +113,10 @@ fn default_max_iterations() -> u32 {
 }
 
 fn default_warm_start() -> bool {
+    true
+}
+
+fn default_newton() -> bool {
     true
 }
 
