@@ -262,10 +262,8 @@ impl Nscd {
             }
         }
         // The last resort before the step is given up: Gauss–Seidel's active set is
-        // often right where its impulses still converge slowly (a deep chain), and
-        // otherwise the Newton solve may finish it (a sheared drum's network).
-        let newton = self.settings.newton;
-        let solved = self.settings.polish == Polish::Auto && self.polish(frictionless, newton);
+        // often right where its impulses still converge slowly (a deep chain).
+        let solved = self.settings.polish == Polish::Auto && self.polish(frictionless, false);
         self.polished_solves += solved as u64;
         (updates, solved)
     }

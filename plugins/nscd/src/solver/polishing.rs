@@ -23,8 +23,11 @@ impl Nscd {
     }
 
     /// Hands the current impulses to the active-set solve, and where its candidate fails
-    /// the verification and `newton` (a quiet step on which Gauss–Seidel has converged,
-    /// or a spent cap), to the Newton solve; true if one of them solved the step.
+    /// the verification and `newton` (a quiet step on which Gauss–Seidel has converged),
+    /// to the Newton solve; true if one of them solved the step. (Newton also on every
+    /// spent cap took the rejected share of `large_dt` from 41 % to 7 % and of the
+    /// resting pile from 27 % to 14 %, at 10× the wall time: its failed solves on
+    /// flowing beds cost up to 20 factorisations each.)
     pub(super) fn polish(&mut self, frictionless: bool, newton: bool) -> bool {
         let (contacts, bodies, tolerance) =
             (&self.set.contacts, &self.bodies, self.settings.tolerance);
