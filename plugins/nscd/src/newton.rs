@@ -12,16 +12,15 @@
 //!   z_n ≤ 0:           open,  Newton sets p = 0;
 //!   |z_t| ≤ μ z_n:      stick, ρ W Δp = −F on both rows;
 //!   z_t = ±(> μ z_n):   slide, ρ_n W_n Δp = −F_n and p_t + Δp_t = ±μ (p_n + Δp_n);
-//! which is the active-set system of `polish.rs` with these states, so its assembly and
-//! sparse LU give the Newton point. Globalisation (Acary et al. 2018, §5.2): a
+//! which is the active-set system of `polish.rs` with these states. Its least-squares
+//! solution (a Levenberg–Marquardt step, `least_squares.rs`) gives the Newton point: a
+//! hyperstatic packing's system is singular, and may be inconsistent. Globalisation (Acary et al. 2018, §5.2): a
 //! backtracking Armijo line search on the merit ψ = Σ (|F_n| W_nn dt)² + (|F_t| W_tt dt)²
 //! (the squared displacements that the verification measures), and where no step
-//! decreases ψ, a proximal shift λ diag(W) on the system, grown tenfold until one does
+//! decreases ψ, a proximal shift λ diag(AᵀA) on the least-squares problem, grown tenfold until one does
 //! and shrunk after each accepted step. The Newton direction is a descent direction of
 //! ψ for any diagonal weighting, so the line search only fails near a kink of F or
 //! where the shifted system of a singular W is inconsistent.
-
-use faer::sparse::Triplet;
 
 use crate::contacts::{Contact, SolverBody};
 use crate::polish::{ActiveSetSolve, State, clamp_to_laws, closed, reload};
@@ -42,6 +41,25 @@ const ARMIJO: f64 = 1e-4;
 /// The shortest step of the line search.
 const MIN_STEP: f64 = 1.0 / 256.0;
 
+/// A full Newton step that leaves more than this share of ψ, with every correction
+/// below `FLOOR_FRACTION` of the tolerance, has reached round-off: at rest in
+/// `cases/box_pile.toml` steps from 5e-17 m kept 0.9996 of ψ at 3.4e-17 m (10⁻¹⁰ of
+/// the tolerance is 1e-17 m there), and each further iteration was a wasted
+/// factorisation.
+const STAGNATION: f64 = 0.5;
+const FLOOR_FRACTION: f64 = 1e-6;
+
+/// A step whose corrections are within this factor of the last floor reached is solved.
+const FLOOR_MARGIN: f64 = 4.0;
+
+/// The solve gives up after `MAX_DAMPED` iterations running whose step was at most
+/// `DAMPED` or failed: there the Newton direction is far from the solution's (a
+/// flowing or rearranging bed). In `cases/settled_bed.toml` (2 s) every failed solve
+/// began with such steps, and of 176 successful solves one began with one (1/128, then
+/// 1/8); in the 500-grain `drop_block.toml` all 24 solves failed after 6 such steps.
+const DAMPED: f64 = 1.0 / 32.0;
+const MAX_DAMPED: usize = 2;
+
 /// The first proximal shift (relative to diag W), and the largest before giving up.
 const PROXIMAL_START: f64 = 1e-6;
 const PROXIMAL_MAX: f64 = 1e2;
@@ -52,8 +70,10 @@ pub struct NewtonSolve {
     /// The impulses at the current iterate, and at the Newton point.
     start: Vec<(f64, f64)>,
     full: Vec<(f64, f64)>,
-    /// Newton iterations (one sparse LU each) over all solves.
+    /// Newton iterations (one sparse factorisation each) over all solves.
     pub iterations: u64,
+    /// The round-off floor (m) at which the last stagnating solve stopped; 0 if none.
+    pub floor: f64,
 }
 
 /// ψ and the largest local correction (m) at the current velocities.
@@ -115,12 +135,19 @@ impl NewtonSolve {
     /// True if no local correction at the current velocities exceeds the Newton
     /// solve's target: a step warm-started from an exact solve at rest needs none.
     pub fn already_solved(
+        &self,
         contacts: &[Contact],
         bodies: &[SolverBody],
         tolerance: f64,
         frictionless: bool,
     ) -> bool {
-        merit(contacts, bodies, frictionless).1 <= TARGET_FRACTION * tolerance
+        merit(contacts, bodies, frictionless).1 <= self.target(tolerance)
+    }
+
+    /// The largest correction (m) a solve stops at: `TARGET_FRACTION` of the tolerance,
+    /// or near the round-off floor last reached where that is larger.
+    fn target(&self, tolerance: f64) -> f64 {
+        (TARGET_FRACTION * tolerance).max(FLOOR_MARGIN * self.floor)
     }
 
     /// Solves the step's contact problem from the impulses `contacts` hold (and the
@@ -142,8 +169,9 @@ impl NewtonSolve {
         active.list_sides(contacts, bodies.len() - 1);
         active.proximal = 0.0;
         active.least_squares = true;
+        let mut damped = 0;
         for _ in 0..MAX_NEWTON {
-            if largest <= TARGET_FRACTION * tolerance {
+            if largest <= self.target(tolerance) {
                 break;
             }
             self.iterations += 1;
@@ -155,26 +183,21 @@ impl NewtonSolve {
                 impulses(contacts, &mut self.full);
                 accepted = self.line_search(contacts, bodies, free, psi, frictionless);
             }
-            match accepted {
-                Some((p, l)) => {
-                    (psi, largest) = (p, l);
-                    active.proximal = if active.proximal > PROXIMAL_START {
-                        0.1 * active.proximal
-                    } else {
-                        0.0
-                    };
+            let step = accepted.map_or(0.0, |(_, _, step)| step);
+            damped = if step <= DAMPED { damped + 1 } else { 0 };
+            let go_on = match accepted {
+                Some((p, l, step)) => {
+                    self.accept(active, (&mut psi, &mut largest), (p, l, step), tolerance)
                 }
                 None => {
                     set_between(contacts, &self.start, &self.start, 0.0);
                     reload(contacts, bodies, free);
-                    if largest <= tolerance {
-                        break;
-                    }
                     active.proximal = (10.0 * active.proximal).max(PROXIMAL_START);
-                    if active.proximal > PROXIMAL_MAX {
-                        break;
-                    }
+                    largest > tolerance && active.proximal <= PROXIMAL_MAX
                 }
+            };
+            if !go_on || damped >= MAX_DAMPED {
+                break;
             }
         }
         active.proximal = 0.0;
@@ -188,8 +211,32 @@ impl NewtonSolve {
         false
     }
 
-    /// Backtracks from the Newton point towards the current iterate; the merit and the
-    /// largest correction of the step accepted, which the contacts then hold.
+    /// Takes an accepted step's merit ψ and largest correction; false at the round-off
+    /// floor, where the solve stops. The proximal shift shrinks after each step.
+    fn accept(
+        &mut self,
+        active: &mut ActiveSetSolve,
+        (psi, largest): (&mut f64, &mut f64),
+        (p, l, step): (f64, f64, f64),
+        tolerance: f64,
+    ) -> bool {
+        let stagnated = step == 1.0 && p > STAGNATION * *psi;
+        (*psi, *largest) = (p, l);
+        if stagnated && l <= FLOOR_FRACTION * tolerance {
+            self.floor = l;
+            return false;
+        }
+        active.proximal = if active.proximal > PROXIMAL_START {
+            0.1 * active.proximal
+        } else {
+            0.0
+        };
+        true
+    }
+
+    /// Backtracks from the Newton point towards the current iterate; the merit, the
+    /// largest correction and the length of the step accepted, which the contacts then
+    /// hold.
     fn line_search(
         &self,
         contacts: &mut [Contact],
@@ -197,64 +244,17 @@ impl NewtonSolve {
         free: &[SolverBody],
         psi: f64,
         frictionless: bool,
-    ) -> Option<(f64, f64)> {
+    ) -> Option<(f64, f64, f64)> {
         let mut step = 1.0;
         while step >= MIN_STEP {
             set_between(contacts, &self.start, &self.full, step);
             reload(contacts, bodies, free);
             let (trial, largest) = merit(contacts, bodies, frictionless);
             if trial <= (1.0 - 2.0 * ARMIJO * step) * psi {
-                return Some((trial, largest));
+                return Some((trial, largest, step));
             }
             step *= 0.5;
         }
         None
     }
-}
-
-/// A linear system's entries, right-hand side and diagonal scale.
-pub(crate) type System<'a> = (
-    &'a mut Vec<Triplet<usize, usize, f64>>,
-    &'a mut Vec<f64>,
-    &'a mut Vec<f64>,
-);
-
-/// Replaces the system A x = r (`triplets`, duplicates summed; `rhs`) by its normal
-/// equations AᵀA x = Aᵀ r, and `diagonal` by diag(AᵀA): a Levenberg–Marquardt step.
-/// Where a hyperstatic packing's closed constraints cannot all hold (W singular, r
-/// outside its range), the shifted system's step grows as the part of r outside the
-/// range over the shift (0.6 m against a tolerance of 5e-8 m, in the settled bed); the
-/// least-squares step leaves that part of r as a residual instead.
-pub(crate) fn normal_equations(
-    (triplets, rhs, diagonal): System<'_>,
-    rows: &mut Vec<Triplet<usize, usize, f64>>,
-    unknowns: usize,
-) {
-    rows.clone_from(triplets);
-    rows.sort_unstable_by_key(|t| (t.row, t.col));
-    // Duplicates summed first: each product is then formed once.
-    rows.dedup_by(|b, a| {
-        let same = a.row == b.row && a.col == b.col;
-        if same {
-            a.val += b.val;
-        }
-        same
-    });
-    triplets.clear();
-    let mut projected = vec![0.0; unknowns];
-    diagonal.clear();
-    diagonal.resize(unknowns, 0.0);
-    for row in rows.chunk_by(|a, b| a.row == b.row) {
-        let r = rhs[row[0].row];
-        for a in row {
-            projected[a.col] += a.val * r;
-            for b in row {
-                triplets.push(Triplet::new(a.col, b.col, a.val * b.val));
-            }
-        }
-    }
-    for t in triplets.iter().filter(|t| t.row == t.col) {
-        diagonal[t.row] += t.val;
-    }
-    *rhs = projected;
 }
