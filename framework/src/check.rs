@@ -35,8 +35,12 @@ pub fn finite(key: &str, value: f64) -> Result<f64, InputError> {
     }
 }
 
-/// A count of at least `least`.
-pub fn at_least(key: &str, value: usize, least: usize) -> Result<usize, InputError> {
+/// A count (or any ordered value) of at least `least`.
+pub fn at_least<T: PartialOrd + fmt::Display>(
+    key: &str,
+    value: T,
+    least: T,
+) -> Result<T, InputError> {
     match value >= least {
         true => Ok(value),
         false => Err(InputError::at(

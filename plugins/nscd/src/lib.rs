@@ -13,6 +13,7 @@ mod solver;
 mod warm;
 mod worklist;
 
+use sablier_framework::check::{self, Interval};
 use sablier_framework::config::plugin_params;
 use sablier_framework::registry::{ContactSetup, Factory};
 use sablier_framework::{ContactSolver, InputError, Registry};
@@ -29,24 +30,11 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
     let tolerance = params
         .tolerance
         .unwrap_or(DEFAULT_TOLERANCE_FRACTION * setup.min_radius);
-    if !(tolerance > 0.0 && tolerance.is_finite()) {
-        return Err(InputError::at(
-            format!("{}.tolerance", setup.section),
-            format!("must be a positive length (m), got {tolerance}"),
-        ));
-    }
-    if params.max_iterations == 0 {
-        return Err(InputError::at(
-            format!("{}.max_iterations", setup.section),
-            "must be at least 1",
-        ));
-    }
-    if !(params.relaxation > 0.0 && params.relaxation <= 1.0) {
-        return Err(InputError::at(
-            format!("{}.relaxation", setup.section),
-            format!("must be in (0, 1], got {}", params.relaxation),
-        ));
-    }
+    let key = |name: &str| format!("{}.{name}", setup.section);
+    check::positive(&key("tolerance"), tolerance)?;
+    check::at_least(&key("max_iterations"), params.max_iterations, 1)?;
+    let relaxation = Interval::open_closed(0.0, 1.0);
+    check::within(&key("relaxation"), params.relaxation, relaxation)?;
     let far_gap = params.far_gap.unwrap_or(FAR_GAP_TOLERANCES * tolerance);
     if far_gap.is_nan() || far_gap < 0.0 {
         return Err(InputError::at(
@@ -54,12 +42,7 @@ pub fn build(setup: &ContactSetup<'_>) -> Result<Box<dyn ContactSolver>, InputEr
             format!("must be a non-negative length (m) or inf, got {far_gap}"),
         ));
     }
-    if params.polish_interval == 0 {
-        return Err(InputError::at(
-            format!("{}.polish_interval", setup.section),
-            "must be at least 1 sweep",
-        ));
-    }
+    check::at_least(&key("polish_interval"), params.polish_interval, 1)?;
     Ok(Box::new(Nscd::new(NscdSettings {
         tolerance,
         max_iterations: params.max_iterations,
