@@ -18,7 +18,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use common::{PlotResult, Series, Table, cell, text};
-use plotters::prelude::*;
+use sablier::plot::{Bar, bar_chart};
 
 /// One code's run of the block.
 struct Row {
@@ -167,54 +167,20 @@ fn table(rows: &[Row]) -> Table {
 }
 
 fn plot(rows: &[Row], path: &Path) -> PlotResult {
-    common::register_font();
-    let root = BitMapBackend::new(path, (800, 550)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let top = rows.iter().map(|r| r.wall_time).fold(1.0, f64::max) * 1.3;
-    let n = rows.len() as f64;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            format!("Dropped block of {} grains: wall time", rows[0].grains),
-            ("sans-serif", 24),
-        )
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..n, 0.0..top)?;
-    let labels: Vec<String> = rows.iter().map(|r| r.code.clone()).collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(rows.len() * 2 + 1)
-        .x_label_formatter(&|x| {
-            let k = (x - 0.5).round();
-            match (x - 0.5 - k).abs() < 0.01 && k >= 0.0 {
-                true => labels.get(k as usize).cloned().unwrap_or_default(),
-                false => String::new(),
-            }
+    let bars: Vec<Bar> = rows
+        .iter()
+        .enumerate()
+        .map(|(k, r)| Bar {
+            label: r.code.clone(),
+            height: r.wall_time,
+            ours: k == 0,
+            note: format!(
+                "{:.0} s, overlap {:.2} tol.",
+                r.wall_time,
+                r.max_overlap / r.tolerance
+            ),
         })
-        .label_style(("sans-serif", 16))
-        .y_desc("wall time (s)")
-        .draw()?;
-    chart.draw_series(rows.iter().enumerate().map(|(k, r)| {
-        let colour = if k == 0 { BLUE } else { RED };
-        Rectangle::new(
-            [(k as f64 + 0.2, 0.0), (k as f64 + 0.8, r.wall_time)],
-            colour.mix(0.7).filled(),
-        )
-    }))?;
-    chart.draw_series(rows.iter().enumerate().map(|(k, r)| {
-        let label = format!(
-            "{:.0} s, overlap {:.2} tol.",
-            r.wall_time,
-            r.max_overlap / r.tolerance
-        );
-        Text::new(
-            label,
-            (k as f64 + 0.25, r.wall_time + 0.04 * top),
-            ("sans-serif", 16),
-        )
-    }))?;
-    root.present()?;
-    Ok(())
+        .collect();
+    let caption = format!("Dropped block of {} grains: wall time", rows[0].grains);
+    bar_chart(path, &caption, "wall time (s)", &bars)
 }

@@ -18,7 +18,7 @@ use std::process::Command;
 use std::time::Instant;
 
 use common::{PlotResult, Series, Table, cell, text};
-use plotters::prelude::*;
+use sablier::plot::{Bar, bar_chart};
 
 struct Row {
     code: String,
@@ -211,53 +211,18 @@ fn table(rows: &[Row], spin_up: f64) -> Table {
 
 /// Wall time per simulated second, one bar per code and variant.
 fn plot(rows: &[Row], path: &Path) -> PlotResult {
-    common::register_font();
-    let root = BitMapBackend::new(path, (800, 550)).into_drawing_area();
-    root.fill(&WHITE)?;
-    let per = |r: &Row| r.wall_time / r.window;
-    let top = rows.iter().map(per).fold(1.0, f64::max) * 1.25;
-    let n = rows.len() as f64;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(
-            "Obstacle channel at full size: wall time per simulated second",
-            ("sans-serif", 22),
-        )
-        .margin(15)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..n, 0.0..top)?;
-    let labels: Vec<String> = rows
+    let bars: Vec<Bar> = rows
         .iter()
-        .map(|r| format!("{} {}", r.code, r.variant))
-        .collect();
-    chart
-        .configure_mesh()
-        .disable_x_mesh()
-        .x_labels(rows.len() * 2 + 1)
-        .x_label_formatter(&|x| {
-            let k = (x - 0.5).round();
-            match (x - 0.5 - k).abs() < 0.01 && k >= 0.0 {
-                true => labels.get(k as usize).cloned().unwrap_or_default(),
-                false => String::new(),
+        .map(|r| {
+            let per = r.wall_time / r.window;
+            Bar {
+                label: format!("{} {}", r.code, r.variant),
+                height: per,
+                ours: r.code == "sablier",
+                note: format!("{per:.0} s/s"),
             }
         })
-        .label_style(("sans-serif", 14))
-        .y_desc("wall time per simulated second (s)")
-        .draw()?;
-    chart.draw_series(rows.iter().enumerate().map(|(k, r)| {
-        let colour = if r.code == "sablier" { BLUE } else { RED };
-        Rectangle::new(
-            [(k as f64 + 0.2, 0.0), (k as f64 + 0.8, per(r))],
-            colour.mix(0.7).filled(),
-        )
-    }))?;
-    chart.draw_series(rows.iter().enumerate().map(|(k, r)| {
-        Text::new(
-            format!("{:.0} s/s", per(r)),
-            (k as f64 + 0.3, per(r) + 0.03 * top),
-            ("sans-serif", 16),
-        )
-    }))?;
-    root.present()?;
-    Ok(())
+        .collect();
+    let caption = "Obstacle channel at full size: wall time per simulated second";
+    bar_chart(path, caption, "wall time per simulated second (s)", &bars)
 }

@@ -149,3 +149,61 @@ fn tick(value: f64) -> String {
         _ => format!("{value:.2e}"),
     }
 }
+
+/// One bar of a bar chart: its label under the axis, its height, whether it is
+/// Sablier's (blue) or a peer code's (red), and the note written above it.
+pub struct Bar {
+    pub label: String,
+    pub height: f64,
+    pub ours: bool,
+    pub note: String,
+}
+
+/// `bars` side by side into the PNG at `path` (800 × 550), the y axis from 0 to 30 %
+/// above the tallest.
+pub fn bar_chart(path: &Path, caption: &str, y_desc: &str, bars: &[Bar]) -> PlotResult {
+    register_font();
+    let root = BitMapBackend::new(path, (800, 550)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let top = bars.iter().map(|b| b.height).fold(1.0, f64::max) * 1.3;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..bars.len() as f64, 0.0..top)?;
+    chart
+        .configure_mesh()
+        .disable_x_mesh()
+        .x_labels(bars.len() * 2 + 1)
+        .x_label_formatter(&|x| {
+            // A label at each bar's centre, k + 0.5, and none between.
+            let k = (x - 0.5).round();
+            match (x - 0.5 - k).abs() < 0.01 && k >= 0.0 {
+                true => bars
+                    .get(k as usize)
+                    .map(|b| b.label.clone())
+                    .unwrap_or_default(),
+                false => String::new(),
+            }
+        })
+        .label_style(("sans-serif", 15))
+        .y_desc(y_desc)
+        .draw()?;
+    chart.draw_series(bars.iter().enumerate().map(|(k, b)| {
+        let colour = if b.ours { BLUE } else { RED };
+        Rectangle::new(
+            [(k as f64 + 0.2, 0.0), (k as f64 + 0.8, b.height)],
+            colour.mix(0.7).filled(),
+        )
+    }))?;
+    chart.draw_series(bars.iter().enumerate().map(|(k, b)| {
+        Text::new(
+            b.note.clone(),
+            (k as f64 + 0.25, b.height + 0.035 * top),
+            ("sans-serif", 16),
+        )
+    }))?;
+    root.present()?;
+    Ok(())
+}
