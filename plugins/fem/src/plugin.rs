@@ -40,6 +40,9 @@ pub struct FemFluid {
     pub(crate) steps: u64,
     /// The solver's timers over the run; projection and drag come from `grains`.
     times: FluidTimes,
+    /// Whether the boundary reactions are those of the current state: the scenario's
+    /// drag and the fluid's own columns then share one assembly per output.
+    reactions_fresh: bool,
 }
 
 pub fn build(setup: FluidSetup<'_>) -> Result<Box<dyn FluidSolver>, InputError> {
@@ -240,6 +243,7 @@ impl FemFluid {
             grains: None,
             follower: None,
             steps: 0,
+            reactions_fresh: false,
             times: FluidTimes {
                 symbolic,
                 ..FluidTimes::default()
@@ -344,6 +348,17 @@ fn porosity_field(spec: &PorositySpec, nodes: &[Vec2]) -> Result<Vec<f64>, Input
         .collect())
 }
 
+impl FemFluid {
+    /// The boundary reactions of the current state, assembled once per state.
+    fn refresh_reactions(&mut self) {
+        if !self.reactions_fresh {
+            let elements = self.grains.as_ref().map(|g| g.elements.as_slice());
+            self.solver.refresh_reactions(elements);
+            self.reactions_fresh = true;
+        }
+    }
+}
+
 impl FluidSolver for FemFluid {
     fn advance(
         &mut self,
@@ -351,6 +366,7 @@ impl FluidSolver for FemFluid {
         dt: f64,
         coupling: &mut FluidCoupling,
     ) -> Result<(), RunError> {
+        self.reactions_fresh = false;
         let Some(grains) = self.grains.as_mut() else {
             let report = self.solver.step(dt);
             add_step_times(&self.solver.last, &mut self.times);
@@ -402,6 +418,7 @@ impl FluidSolver for FemFluid {
     }
 
     fn restore(&mut self) {
+        self.reactions_fresh = false;
         self.solver.restore();
     }
 
@@ -415,8 +432,7 @@ impl FluidSolver for FemFluid {
     }
 
     fn observe(&mut self, state: &State, values: &mut Vec<Observation>) {
-        self.solver
-            .refresh_reactions(self.grains.as_ref().map(|g| g.elements.as_slice()));
+        self.refresh_reactions();
         observe(&self.solver, &self.probes, values);
         if let Some(grains) = &self.grains {
             values.extend(grains.observe().map(Observation::Number));
@@ -429,8 +445,7 @@ impl FluidSolver for FemFluid {
     /// As `observe`'s `fluid.TAG.fx/fy`: the reactions of the current state, refreshed.
     fn boundary_force(&mut self, tag: &str) -> Option<Vec2> {
         let index = self.solver.mesh.tags().iter().position(|t| t == tag)?;
-        self.solver
-            .refresh_reactions(self.grains.as_ref().map(|g| g.elements.as_slice()));
+        self.refresh_reactions();
         boundary_forces(&self.solver).get(index).copied()
     }
 
@@ -443,6 +458,7 @@ impl FluidSolver for FemFluid {
     }
 
     fn load_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        self.reactions_fresh = false;
         crate::checkpoint::load(self, bytes)
     }
 
