@@ -20,6 +20,19 @@ pub struct Fields {
     pub force: Vec<Vec2>,
 }
 
+impl Fields {
+    /// `nodes` nodes of clear fluid at rest: zero velocity and pressure, porosity 1, no
+    /// grain force.
+    pub fn at_rest(nodes: usize) -> Fields {
+        Fields {
+            velocity: vec![Vec2::zeros(); nodes],
+            pressure: vec![0.0; nodes],
+            porosity: vec![1.0; nodes],
+            force: vec![Vec2::zeros(); nodes],
+        }
+    }
+}
+
 /// The fields at the start of the step.
 pub struct Previous<'a> {
     pub velocity: &'a [Vec2],

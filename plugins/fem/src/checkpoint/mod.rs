@@ -10,7 +10,6 @@
 mod mesh;
 mod solver;
 
-use sablier_framework::Vec2;
 use sablier_framework::checkpoint::codec::{Decoder, Encoder};
 use sablier_framework::fingerprint::Fingerprint;
 
@@ -65,13 +64,7 @@ pub fn load(fluid: &mut FemFluid, bytes: &[u8]) -> Result<(), String> {
         let conditions =
             resolve(&mesh, &follower.boundaries, "fluid").map_err(|e| e.to_string())?;
         // Placeholders on the new mesh: `solver::decode` sets them.
-        let n = mesh.nodes().len();
-        let fields = Fields {
-            velocity: vec![Vec2::zeros(); n],
-            pressure: vec![0.0; n],
-            porosity: vec![1.0; n],
-            force: vec![Vec2::zeros(); n],
-        };
+        let fields = Fields::at_rest(mesh.nodes().len());
         fluid.solver = fluid.solver.on_new_mesh(mesh, conditions, fields)?;
         if let Some(grains) = &mut fluid.grains {
             grains.move_to_mesh(fluid.solver.mesh.nodes(), fluid.solver.mesh.triangles());

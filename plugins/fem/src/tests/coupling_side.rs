@@ -21,13 +21,7 @@ fn box_solver(top: BoundarySpec) -> FemSolver {
     }
     specs.insert("top".to_owned(), top);
     let conditions = resolve(&mesh, &specs, "fluid").unwrap();
-    let n = mesh.nodes().len();
-    let fields = Fields {
-        velocity: vec![Vec2::zeros(); n],
-        pressure: vec![0.0; n],
-        porosity: vec![1.0; n],
-        force: vec![Vec2::zeros(); n],
-    };
+    let fields = Fields::at_rest(mesh.nodes().len());
     let constants = FluidConstants {
         density: 1000.0,
         viscosity: 1e-3,
