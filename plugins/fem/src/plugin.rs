@@ -181,6 +181,15 @@ pub(crate) fn positive(value: f64, key: &str) -> Result<f64, InputError> {
 }
 
 impl FemFluid {
+    /// The boundary reactions of the current state, assembled once per state.
+    fn refresh_reactions(&mut self) {
+        if !self.reactions_fresh {
+            let elements = self.grains.as_ref().map(|g| g.elements.as_slice());
+            self.solver.refresh_reactions(elements);
+            self.reactions_fresh = true;
+        }
+    }
+
     pub fn from_params(
         table: &toml::Table,
         gravity: Vec2,
@@ -346,17 +355,6 @@ fn porosity_field(spec: &PorositySpec, nodes: &[Vec2]) -> Result<Vec<f64>, Input
                 .map_or(default, |r| r.porosity)
         })
         .collect())
-}
-
-impl FemFluid {
-    /// The boundary reactions of the current state, assembled once per state.
-    fn refresh_reactions(&mut self) {
-        if !self.reactions_fresh {
-            let elements = self.grains.as_ref().map(|g| g.elements.as_slice());
-            self.solver.refresh_reactions(elements);
-            self.reactions_fresh = true;
-        }
-    }
 }
 
 impl FluidSolver for FemFluid {
