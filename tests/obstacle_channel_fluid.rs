@@ -93,3 +93,40 @@ fn without_grains_the_drag_is_the_fems_boundary_force() {
         assert_eq!(lift[k], fx[k], "row {k}");
     }
 }
+
+/// The channel implies MigFlow's boundary conditions at its stream speed: the shipped
+/// immersed case, which writes none, run grain-free at v_e = 0.1 gives the bits of the
+/// same case with those conditions written out at 0.1; the conditions at the shipped
+/// 0.05 give other bits. So `--set scenario.speed` (and a sweep over it) moves the fluid's
+/// inlet, outlet and sides with the grains.
+#[test]
+fn the_stream_speed_sets_the_fluids_boundary_conditions() {
+    let shipped = std::fs::read_to_string(common::case("obstacle_channel.toml")).unwrap();
+    let own = shipped.lines().any(|l| l.starts_with("[fluid.boundaries]"));
+    assert!(!own, "the case writes its own");
+    let explicit = |speed: f64| {
+        let v = format!("{{ kind = \"velocity\", value = [0.0, {}] }}", -speed);
+        format!(
+            "{shipped}\n[fluid.boundaries]\nleft = {v}\nright = {v}\nbottom = {v}\n\
+             top = {{ kind = \"pressure\", value = 0.0 }}\nobstacle = {{ kind = \"wall\" }}\n"
+        )
+    };
+    let sets = [
+        "scenario.count=0",
+        "scenario.speed=0.1",
+        "case.end_time=0.05",
+        "case.output_every=0.025",
+        "case.vtk=false",
+    ];
+    let run = |label: &str, text: Option<String>| {
+        let case = match text {
+            Some(text) => write_case(label, &text),
+            None => common::case("obstacle_channel.toml"),
+        };
+        let (_, _, out) = common::run(&case, &sets, &format!("{label}_out"));
+        std::fs::read(out.join("series.csv")).unwrap()
+    };
+    let implied = run("channel_implied", None);
+    assert_eq!(implied, run("channel_explicit", Some(explicit(0.1))));
+    assert_ne!(implied, run("channel_explicit_slow", Some(explicit(0.05))));
+}

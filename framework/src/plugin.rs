@@ -274,6 +274,15 @@ pub trait Scenario: Send {
     /// One value per name, at an output time.
     fn observe(&mut self, _state: &State, _values: &mut Vec<Observation>) {}
 
+    /// Fluid boundary conditions the scenario implies, by boundary tag, each an entry as
+    /// `[fluid.boundaries]` takes it (`{ kind = "velocity", value = [0.0, -0.05] }`). They
+    /// fill in the tags the case's `[fluid.boundaries]` leaves out, so that a scenario
+    /// parameter (the channel's stream speed) moves the conditions tied to it, in a sweep
+    /// too. Default: none.
+    fn fluid_boundaries(&self) -> toml::Table {
+        toml::Table::new()
+    }
+
     /// Sees the fluid once per output interval, after the fluid step that ends on the
     /// output time (its state is then the one `observe` will write): for observables that
     /// add the fluid's part, as the obstacle channel's total drag.

@@ -137,7 +137,8 @@ fn assemble(
     let state = scene::initial_state(&case, scene, case_gravity)?;
     let min_radius = state.grains.min_radius().unwrap_or(1.0);
     let (contact, contact_name) = build_contact(&case, registry, min_radius)?;
-    let (fluid, fluid_name) = build_fluid(&case, &state, registry, case_dir)?;
+    let implied = scenario.fluid_boundaries();
+    let (fluid, fluid_name) = build_fluid(&case, implied, &state, registry, case_dir)?;
     Ok(Simulation {
         state,
         settings,
@@ -230,6 +231,7 @@ fn warn_unused_fluid_keys(fluid_table: &toml::Table, drag: bool) {
 
 fn build_fluid(
     case: &CaseFile,
+    implied_boundaries: toml::Table,
     state: &State,
     registry: &Registry,
     case_dir: &std::path::Path,
@@ -241,6 +243,7 @@ fn build_fluid(
         return Ok((None, fluid_name));
     }
     let fluid_entry = lookup(&registry.fluid, "fluid.solver", &fluid_name)?;
+    add_implied_boundaries(&mut fluid_table, implied_boundaries);
     let drag = match &case.drag {
         Some(table) => {
             let mut params = table.clone();
@@ -274,4 +277,21 @@ fn build_fluid(
         case_dir,
     })?;
     Ok((Some(fluid), fluid_name))
+}
+
+/// Adds the scenario's implied boundary conditions for the tags `[fluid.boundaries]`
+/// leaves out; a case's own entry wins. A `boundaries` key that is not a table is left
+/// for the fluid to refuse.
+fn add_implied_boundaries(fluid_table: &mut toml::Table, implied: toml::Table) {
+    if implied.is_empty() {
+        return;
+    }
+    let boundaries = fluid_table
+        .entry("boundaries")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    if let toml::Value::Table(given) = boundaries {
+        for (tag, condition) in implied {
+            given.entry(tag).or_insert(condition);
+        }
+    }
 }

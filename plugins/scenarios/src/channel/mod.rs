@@ -311,6 +311,32 @@ impl Scenario for ObstacleChannel {
     }
 
     /// The mesh's hole carries the obstacle's tag (`rectangle-with-hole`, `channel`).
+    /// MigFlow's `2d_drag` conditions at the stream speed: the sides and the bottom (the
+    /// outlet) move down at v_e (the superficial velocity, the FEM's unknown), the top is
+    /// open at p = 0, and the hole is a wall. A case's own `[fluid.boundaries]` entry wins
+    /// (the seed's variant: zero velocity on the sides).
+    fn fluid_boundaries(&self) -> toml::Table {
+        let stream = || {
+            let mut condition = toml::Table::new();
+            condition.insert("kind".into(), "velocity".into());
+            let down = toml::Value::Array(vec![0.0.into(), (-self.params.speed).into()]);
+            condition.insert("value".into(), down);
+            toml::Value::Table(condition)
+        };
+        let mut open = toml::Table::new();
+        open.insert("kind".into(), "pressure".into());
+        open.insert("value".into(), 0.0.into());
+        let mut wall = toml::Table::new();
+        wall.insert("kind".into(), "wall".into());
+        let mut conditions = toml::Table::new();
+        for side in ["left", "right", "bottom"] {
+            conditions.insert(side.into(), stream());
+        }
+        conditions.insert("top".into(), toml::Value::Table(open));
+        conditions.insert(OBSTACLE.into(), toml::Value::Table(wall));
+        conditions
+    }
+
     fn see_fluid(&mut self, fluid: &mut dyn FluidSolver) {
         self.fluid_force = fluid.boundary_force(OBSTACLE).unwrap_or_default();
     }
