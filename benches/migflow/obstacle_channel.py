@@ -110,6 +110,7 @@ def main():
         f.set_open_boundary("Bottom", velocity=[0, V])
         f.set_strong_boundary("Bottom", velocity=[0, V])
         f.set_open_boundary("Top", pressure=0)
+        inner = list(f.mesh_boundaries()).index(b"Inner")
     t, steps, drag, grains = 0.0, 0, [], 0
     start = None
     while t < spin_up + window - 0.5 * DT:
@@ -143,7 +144,9 @@ def main():
                                  external_particles_forces=G * mass,
                                  after_sub_iter=accumulate, use_predictor_corrector=False)
         if f is not None:
-            force += f.boundary_force()[0, :]
+            # The disk's row, found by name: 2d_drag's `boundary_force()[0, :]` relies on
+            # its .geo listing Inner first, and this mesh lists Left first.
+            force += f.boundary_force()[inner, :]
         if start is not None:
             drag.append(-force[1])
         t += DT
