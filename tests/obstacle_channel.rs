@@ -270,6 +270,28 @@ fn the_shipped_cases_load_and_the_dry_one_runs() {
     );
 }
 
+/// The small immersed channel of the drag study, with the fluid off, is the shipped dry
+/// case to the bit: the study's dry points are that case's runs.
+#[test]
+fn the_small_immersed_channel_run_dry_is_the_dry_case() {
+    let (_, sim) = sablier::load_case(&common::case("obstacle_channel_small.toml"), &[]).unwrap();
+    assert!(sim.fluid.is_some());
+    let sets = [
+        "case.end_time=0.3",
+        "case.output_every=0.05",
+        "case.vtk=false",
+        "fluid.solver=\"none\"",
+    ];
+    let series = |name: &str| {
+        let (_, _, out) = common::run(&common::case(name), &sets, &format!("{name}_off"));
+        std::fs::read(out.join("series.csv")).unwrap()
+    };
+    assert_eq!(
+        series("obstacle_channel_small.toml"),
+        series("obstacle_channel_dry.toml")
+    );
+}
+
 /// A run stopped at 0.3 s (checkpoints every 0.2 s) and resumed to 0.6 s writes the same `series.csv` bits
 /// and ends in the same state as one run to 0.6 s: held and parked grains are found from
 /// their positions, and the reinjection draws are seeded by the step (NSCD's warm start
