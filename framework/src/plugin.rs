@@ -64,6 +64,14 @@ pub trait ContactSolver: Send {
     /// forget what it would have carried to the next step (warm start).
     fn reject_step(&mut self) {}
 
+    /// Counts of the solver's own work (its polishes, factorisations, why solves
+    /// stopped unconverged), for `summary.json`'s `solver.contact_counters`. They cover
+    /// the run since this plugin was built (after a resume, the resumed part). Default:
+    /// none.
+    fn counters(&self) -> Vec<(&'static str, u64)> {
+        Vec::new()
+    }
+
     /// The state this plugin carries from step to step, for a checkpoint taken at an
     /// output time; `None` (the default): it keeps none it can save, and a resumed run
     /// starts it afresh (and warns that bits may then differ).

@@ -165,6 +165,12 @@ pub fn run_in(
     stats.fluid_steps = ws.fluid.steps;
     stats.fluid_retries = ws.fluid.retries;
     stats.rejected_updates = ws.rejected_updates;
+    stats.contact_counters = sim
+        .contact
+        .counters()
+        .into_iter()
+        .map(|(name, count)| (name.to_owned(), count))
+        .collect();
     if sim.state.steps > 0 {
         stats.mean_contacts /= sim.state.steps as f64;
         stats.mean_iterations /= sim.state.steps as f64;

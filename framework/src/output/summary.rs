@@ -31,6 +31,10 @@ pub struct SolverStatistics {
     pub fluid_steps: u64,
     /// Fluid steps that failed, were restored and retried with dt / 2.
     pub fluid_retries: u64,
+    /// The contact solver's own counts (`ContactSolver::counters`), by name; absent for
+    /// a solver that keeps none.
+    #[serde(skip_serializing_if = "BTreeMap::is_empty")]
+    pub contact_counters: BTreeMap<String, u64>,
 }
 
 #[derive(Clone, Debug, Serialize)]

@@ -3,6 +3,7 @@
 
 mod block;
 mod contacts;
+mod counters;
 mod grouping;
 mod least_squares;
 mod newton;

@@ -71,6 +71,8 @@ pub struct ActiveSetSolve {
     /// The least-squares solve of the system, for the Newton solve.
     pub(crate) least_squares_solve: LeastSquares,
     numeric: NumericLu<usize, f64>,
+    /// Numeric LU factorisations over all solves.
+    pub(crate) lu_factorisations: u64,
     /// The right-hand side and a refinement step of the last solve.
     rhs: Vec<f64>,
     refinement: Vec<f64>,
@@ -393,6 +395,7 @@ impl ActiveSetSolve {
         // faer's numeric factors keep the layout of the last symbolic structure; a
         // polish's structure is new each time.
         self.numeric = NumericLu::new();
+        self.lu_factorisations += 1;
         let Ok(lu) = symbolic.factorize_numeric_lu(
             &mut self.numeric,
             matrix.as_ref(),

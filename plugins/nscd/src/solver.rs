@@ -28,6 +28,7 @@ use crate::block::BlockSolve;
 use crate::contacts::{
     Contact, ContactSet, Scene, SolverBody, WALL_FLAG, load_bodies, store_bodies,
 };
+use crate::counters::{self, Counters};
 use crate::newton::NewtonSolve;
 use crate::params::{Convergence, NscdSettings, Polish, QUIET_DISPLACEMENT, Sweeps};
 use crate::polish::ActiveSetSolve;
@@ -76,6 +77,7 @@ pub struct Nscd {
     moved: Vec<bool>,
     warm: WarmStart,
     block: BlockSolve,
+    counters: Counters,
 }
 
 /// Applies the impulse change (Δp_n, Δp_t) of `c` to its two bodies. The normal part is
@@ -186,6 +188,7 @@ impl Nscd {
             moved: Vec::new(),
             warm: WarmStart::default(),
             block: BlockSolve::default(),
+            counters: Counters::default(),
         }
     }
 
@@ -263,8 +266,13 @@ impl Nscd {
         }
         // The last resort before the step is given up: Gauss–Seidel's active set is
         // often right where its impulses still converge slowly (a deep chain).
+        match updates >= budget {
+            true => self.counters.unconverged_budget += 1,
+            false => self.counters.unconverged_sweeps += 1,
+        }
         let solved = self.settings.polish == Polish::Auto && self.polish(frictionless, false);
         self.polished_solves += solved as u64;
+        self.counters.polished_at_cap += solved as u64;
         (updates, solved)
     }
 
@@ -447,10 +455,23 @@ impl ContactSolver for Nscd {
             report.iterations = updates as f64 / count as f64;
             report.residual = Some(self.last_correction.iter().copied().fold(0.0, f64::max));
             report.converged = converged;
+            self.counters.solves += 1;
+            let near = counters::NEAR * self.settings.tolerance;
+            self.counters.unconverged_near += (!converged && report.residual <= Some(near)) as u64;
         }
         self.finish(grains, report);
         // Kept for a retry even without warm start.
         self.warm.store(&self.set, problem.dt, grains.len());
+    }
+
+    fn counters(&self) -> Vec<(&'static str, u64)> {
+        let ls = &self.active_set.least_squares_solve;
+        self.counters.named(counters::Work {
+            lu_factorisations: self.active_set.lu_factorisations,
+            newton_iterations: self.newton.iterations,
+            ldlt_factorisations: ls.factorisations,
+            ldlt_analyses: ls.analyses,
+        })
     }
 
     fn reject_step(&mut self) {

@@ -41,6 +41,7 @@ impl Nscd {
             self.newton_first = self.newton_polish(frictionless);
             return self.newton_first;
         }
+        self.counters.polishes += 1;
         let candidate = self.active_set.solve(
             &mut self.set.contacts,
             &mut self.bodies,
@@ -49,6 +50,7 @@ impl Nscd {
             frictionless,
         );
         if self.verified_or_restored(candidate, frictionless) {
+            self.counters.polished += 1;
             return true;
         }
         self.newton_first = newton && self.newton_polish(frictionless);
@@ -73,6 +75,7 @@ impl Nscd {
     /// The globalised Newton solve (`newton.rs`) from Gauss–Seidel's impulses, where the
     /// active-set solve has failed; true if it solved the step.
     pub(super) fn newton_polish(&mut self, frictionless: bool) -> bool {
+        self.counters.newton_solves += 1;
         let solved = self.newton.solve(
             &mut self.active_set,
             &mut self.set.contacts,
@@ -81,6 +84,8 @@ impl Nscd {
             self.settings.tolerance,
             frictionless,
         );
-        self.verified_or_restored(solved, frictionless)
+        let solved = self.verified_or_restored(solved, frictionless);
+        self.counters.newton_solved += solved as u64;
+        solved
     }
 }
