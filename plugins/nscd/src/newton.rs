@@ -60,6 +60,12 @@ const FLOOR_MARGIN: f64 = 4.0;
 const DAMPED: f64 = 1.0 / 32.0;
 const MAX_DAMPED: usize = 2;
 
+/// The solve also gives up when its first `MAX_DAMPED` steps were all at most
+/// `DAMPED_FROM_START`: in the 500-grain `drop_block.toml` at rest every solve failed
+/// (24 of 24, 4.6 iterations each) and most began so; of the 1100 successful solves of
+/// `settled_bed.toml` (3 s, both densities) and `large_dt.toml`, none did.
+const DAMPED_FROM_START: f64 = 1.0 / 16.0;
+
 /// The first proximal shift (relative to diag W), and the largest before giving up.
 const PROXIMAL_START: f64 = 1e-6;
 const PROXIMAL_MAX: f64 = 1e2;
@@ -169,8 +175,8 @@ impl NewtonSolve {
         active.list_sides(contacts, bodies.len() - 1);
         active.proximal = 0.0;
         active.least_squares = true;
-        let mut damped = 0;
-        for _ in 0..MAX_NEWTON {
+        let (mut damped, mut from_start) = (0, true);
+        for iteration in 0..MAX_NEWTON {
             if largest <= self.target(tolerance) {
                 break;
             }
@@ -185,6 +191,8 @@ impl NewtonSolve {
             }
             let step = accepted.map_or(0.0, |(_, _, step)| step);
             damped = if step <= DAMPED { damped + 1 } else { 0 };
+            from_start &= step <= DAMPED_FROM_START;
+            let hopeless = from_start && iteration + 1 >= MAX_DAMPED;
             let go_on = match accepted {
                 Some((p, l, step)) => {
                     self.accept(active, (&mut psi, &mut largest), (p, l, step), tolerance)
@@ -196,7 +204,7 @@ impl NewtonSolve {
                     largest > tolerance && active.proximal <= PROXIMAL_MAX
                 }
             };
-            if !go_on || damped >= MAX_DAMPED {
+            if !go_on || damped >= MAX_DAMPED || hopeless {
                 break;
             }
         }
