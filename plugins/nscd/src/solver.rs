@@ -265,13 +265,12 @@ impl Nscd {
             }
         }
         // The last resort before the step is given up: Gauss–Seidel's active set is
-        // often right where its impulses still converge slowly (a deep chain), and
-        // otherwise the Newton solve may finish it (a sheared drum's network).
+        // often right where its impulses still converge slowly (a deep chain).
         match updates >= budget {
             true => self.counters.unconverged_budget += 1,
             false => self.counters.unconverged_sweeps += 1,
         }
-        let solved = self.settings.polish == Polish::Auto && self.polish_at_cap(frictionless);
+        let solved = self.settings.polish == Polish::Auto && self.polish(frictionless, false);
         self.polished_solves += solved as u64;
         self.counters.polished_at_cap += solved as u64;
         (updates, solved)

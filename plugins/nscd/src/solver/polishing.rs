@@ -57,19 +57,6 @@ impl Nscd {
         self.newton_first
     }
 
-    /// The polish of a spent cap: the active-set solve, then with `newton` the Newton
-    /// solve, each kept only if the verification accepts it (else Gauss–Seidel's
-    /// impulses are restored). It leaves the polish order of quiet steps
-    /// (`newton_first`) as it was: a flowing bed's spent cap says nothing of them.
-    pub(super) fn polish_at_cap(&mut self, frictionless: bool) -> bool {
-        let newton_first = self.newton_first;
-        self.newton_first = false;
-        let solved = self.polish(frictionless, false)
-            || (self.settings.newton && self.newton_polish(frictionless));
-        self.newton_first = newton_first;
-        solved
-    }
-
     /// After a polish that gave a `candidate`: true if it passes the verification;
     /// otherwise the impulses and velocities go back to Gauss–Seidel's.
     pub(super) fn verified_or_restored(&mut self, candidate: bool, frictionless: bool) -> bool {
