@@ -83,3 +83,20 @@ fn a_settling_bed_throws_little_work_away() {
         assert!(p <= tolerance, "t = {t}: overlap {p:e} m");
     }
 }
+
+/// `summary.json`'s contact counters account for every solve: one per accepted step and
+/// one per retried attempt, each solve that spent its cap retried or polished, and no more accepted polishes or Newton solves than were tried. The column of
+/// 10 at rest is finished by the active-set polish (`column_rests_exactly`).
+#[test]
+fn the_contact_counters_account_for_every_solve() {
+    let (summary, _, _, _) =
+        run_keeping_state(&case("stress/stack_10.toml"), &[], "dense_counters");
+    let solver = &summary.solver;
+    let count = |name: &str| solver.contact_counters[name];
+    assert_eq!(count("solves"), summary.steps + solver.retried_steps);
+    let spent = count("spent_update_budget") + count("spent_sweep_cap");
+    assert!(spent <= solver.retried_steps + count("polished_at_cap"));
+    assert!(count("polished_at_cap") <= count("polished"));
+    assert!(0 < count("polished") && count("polished") <= count("polishes"));
+    assert!(count("newton_solved") <= count("newton_solves"));
+}

@@ -6,11 +6,11 @@
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Counters {
     pub solves: u64,
-    /// Solves that stopped unconverged because the update budget (the cap, in
-    /// equivalent sweeps) was spent, or the sweep cap (`SWEEPS_PER_CAP` times as many
-    /// sweeps).
-    pub unconverged_budget: u64,
-    pub unconverged_sweeps: u64,
+    /// Solves that spent the update budget (the cap, in equivalent sweeps), or the
+    /// sweep cap (`SWEEPS_PER_CAP` times as many sweeps), before the polish of a spent
+    /// cap (which may still solve them, `polished_at_cap`).
+    pub spent_budget: u64,
+    pub spent_sweeps: u64,
     /// Unconverged solves whose verified residual was within `NEAR` tolerances.
     pub unconverged_near: u64,
     /// Active-set solves tried, and accepted by the verification.
@@ -31,8 +31,8 @@ impl Counters {
     pub fn named(&self, work: Work) -> Vec<(&'static str, u64)> {
         vec![
             ("solves", self.solves),
-            ("unconverged_budget_spent", self.unconverged_budget),
-            ("unconverged_sweep_cap", self.unconverged_sweeps),
+            ("spent_update_budget", self.spent_budget),
+            ("spent_sweep_cap", self.spent_sweeps),
             ("unconverged_within_2_tolerances", self.unconverged_near),
             ("polishes", self.polishes),
             ("polished", self.polished),

@@ -267,8 +267,8 @@ impl Nscd {
         // The last resort before the step is given up: Gauss–Seidel's active set is
         // often right where its impulses still converge slowly (a deep chain).
         match updates >= budget {
-            true => self.counters.unconverged_budget += 1,
-            false => self.counters.unconverged_sweeps += 1,
+            true => self.counters.spent_budget += 1,
+            false => self.counters.spent_sweeps += 1,
         }
         let solved = self.settings.polish == Polish::Auto && self.polish(frictionless, false);
         self.polished_solves += solved as u64;
