@@ -55,14 +55,28 @@ material = "glass"
 
 #[test]
 fn fast_grains_neither_cross_a_wall_nor_each_other() {
-    let path = common::scratch("shot_case").with_extension("toml");
-    std::fs::write(&path, SHOT).unwrap();
-    let (summary, series, out) = run(&path, &[], "shot");
-    assert_eq!(summary.grains_lost, 0);
     // 50 m/s with an alert distance of 5 mm: at most 2.5 mm per step, so the first
     // grain's 0.495 m to the wall take at least 198 steps.
+    shoot(&[], 0.495 / 2.5e-3, "shot");
+}
+
+/// In the frame of the bodies' common velocity (`case.relative_displacement`) the
+/// grains at 50 m/s and the wall and grain at rest each move 25 m/s from it: each pair
+/// closes by at most the whole alert distance per step, 99 steps to the wall, and
+/// still nothing crosses or overlaps.
+#[test]
+fn in_the_relative_frame_nothing_crosses_either() {
+    let sets = ["case.relative_displacement=true"];
+    shoot(&sets, 0.495 / 5e-3, "shot_relative");
+}
+
+fn shoot(sets: &[&str], min_steps: f64, name: &str) {
+    let path = common::scratch(&format!("{name}_case")).with_extension("toml");
+    std::fs::write(&path, SHOT).unwrap();
+    let (summary, series, out) = run(&path, sets, name);
+    assert_eq!(summary.grains_lost, 0);
     let steps = series.at("steps", 0.01);
-    assert!(steps >= 0.495 / 2.5e-3, "{steps} steps to t = 0.01 s");
+    assert!(steps >= min_steps, "{steps} steps to t = 0.01 s");
     let overlap = series.numbers("max_penetration");
     assert!(overlap.iter().all(|p| *p <= 5e-7), "overlaps {overlap:?}");
     // Every grain is still on the near side of the wall (x + r ≤ 0.5), read from the

@@ -60,6 +60,12 @@ pub struct CaseSection {
     /// so that no grain moves more than half of it. Default: the smallest radius.
     #[serde(default)]
     pub alert_distance: Option<f64>,
+    /// Bound the grains' displacements per step relative to one another and to the
+    /// walls (their spread about a common velocity) instead of in the lab frame: a
+    /// cloud that translates as a whole then takes steps by its internal motion. No
+    /// pair is missed either way (`step::stable_dt`). Default: false.
+    #[serde(default)]
+    pub relative_displacement: bool,
     /// Times a step is retried with half the dt before the run stops. Default: 4.
     #[serde(default = "default_retries")]
     pub max_step_retries: u32,

@@ -50,6 +50,9 @@ pub struct RunSettings {
     pub fluid_dt: f64,
     pub output_every: f64,
     pub max_step_retries: u32,
+    /// `case.relative_displacement`: bound the grains' displacements per step relative
+    /// to one another and to the walls. Default false.
+    pub relative_displacement: bool,
     /// `case.retry_dt_growth`: None when off.
     pub retry_dt_growth: Option<f64>,
     pub vtk: bool,

@@ -21,6 +21,7 @@ pub(super) fn run_settings(section: &CaseSection) -> Result<RunSettings, InputEr
         fluid_dt: fluid_dt(section.fluid_dt, section.dt_max)?,
         output_every: check::positive("case.output_every", section.output_every)?,
         max_step_retries: section.max_step_retries,
+        relative_displacement: section.relative_displacement,
         retry_dt_growth: section
             .retry_dt_growth
             .map(|growth| above_one(growth, "case.retry_dt_growth"))
