@@ -151,6 +151,8 @@ pub fn element_system(
     // d(grains' force density)/d u_b, the same at every quadrature point.
     let strong_drag: [f64; 3] =
         std::array::from_fn(|b| grains.map_or(0.0, |e| e.strong_drag(b, tri.area)));
+    // Σ_q φ(x_q), for the viscous block integrated after the loop.
+    let mut phi_sum = 0.0;
     for n in QUADRATURE {
         let at = |v: &[Vec2; 3]| n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
         let at_s = |v: &[f64; 3]| n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
@@ -210,18 +212,19 @@ pub fn element_system(
         }
         // d local_i / d u_{b,k} (Galerkin) and d strong_i / d u_{b,k}.
         let coupled = grains.is_some();
+        // The Jacobian takes reciprocals (the residual, which defines the solution, keeps
+        // its divisions): the derivative's round-off only moves Newton's path.
+        let inv_phi = 1.0 / phi;
+        let inv_phi2 = inv_phi * inv_phi;
+        let drag_slope = if speed > 0.0 { k1 / speed } else { 0.0 };
+        let rho_dt = rho / dt;
         let d_of = |b: usize, i: usize, k: usize| {
             let delta = if i == k { 1.0 } else { 0.0 };
-            let d_convection = (delta * g[b].dot(&u) + grad_u[i][k] * n[b]) / phi
-                - (delta * n[b] * u_grad_phi + u[i] * n[b] * grad_phi[k]) / (phi * phi);
-            let d_divergence = (delta * n[b] * div_u + u[i] * g[b][k]) / phi;
-            let d_drag = resistance * delta * n[b]
-                + if speed > 0.0 {
-                    k1 * u[i] * u[k] / speed * n[b]
-                } else {
-                    0.0
-                };
-            let d_inertia = rho * delta * n[b] / dt + d_drag;
+            let d_convection = (delta * g[b].dot(&u) + grad_u[i][k] * n[b]) * inv_phi
+                - (delta * n[b] * u_grad_phi + u[i] * n[b] * grad_phi[k]) * inv_phi2;
+            let d_divergence = (delta * n[b] * div_u + u[i] * g[b][k]) * inv_phi;
+            let d_drag = (resistance * delta + drag_slope * u[i] * u[k]) * n[b];
+            let d_inertia = rho_dt * delta * n[b] + d_drag;
             match coupled {
                 false => [d_inertia + rho * d_convection; 2],
                 true => [d_inertia, d_inertia + rho * (d_convection + d_divergence)],
@@ -242,30 +245,31 @@ pub fn element_system(
         if coupled {
             conservative_convection(weight * rho / phi, u, n, g, residual, jacobian);
         }
+        phi_sum += phi;
         for a in 0..3 {
             for b in 0..3 {
-                let gg = g[a].dot(&g[b]);
                 for k in 0..2 {
                     let [d0, d1] = d_strong[b][k];
                     for (i, d) in [(0, d0), (1, d1)] {
-                        let delta = if i == k { 1.0 } else { 0.0 };
-                        jacobian[3 * a + i][3 * b + k] += weight
-                            * (d_local[b][k][i] * n[a]
-                                + mu * phi * (delta * gg + g[b][i] * g[a][k])
-                                + supg[a] * d
-                                + rho * tau_c * g[a][i] * g[b][k]);
+                        jacobian[3 * a + i][3 * b + k] +=
+                            weight * (d_local[b][k][i] * n[a] + supg[a] * d);
                     }
                     jacobian[3 * a + 2][3 * b + k] +=
-                        weight * (n[a] * g[b][k] + tau / rho * (g[a][0] * d0 + g[a][1] * d1));
+                        weight * (tau / rho * (g[a][0] * d0 + g[a][1] * d1));
                 }
                 for i in 0..2 {
                     jacobian[3 * a + i][3 * b + 2] +=
-                        weight * (-n[b] * g[a][i] + supg[a] * pressure_factor * g[b][i]);
+                        weight * (supg[a] * pressure_factor * g[b][i]);
                 }
-                jacobian[3 * a + 2][3 * b + 2] += weight * tau / rho * pressure_factor * gg;
             }
         }
     }
+    let held = HeldTerms {
+        viscosity: mu * phi_sum,
+        lsic: 3.0 * rho * tau_c,
+        pspg: 3.0 * tau / rho * pressure_factor,
+    };
+    add_held_terms(tri, &held, jacobian);
     if let Some(e) = grains {
         for a in 0..3 {
             for i in 0..2 {
@@ -273,6 +277,43 @@ pub fn element_system(
             }
         }
         e.add_galerkin(tri, &state.velocity, grad_p, residual, jacobian);
+    }
+}
+
+/// The Jacobian's factors that are constant over the triangle, or linear in φ, so that
+/// the 3-point rule's sum over its points is taken once: Σ_q w φ(x_q) = w Σ_q φ(x_q) and
+/// Σ_q N_a(x_q) = 1 (w = |T| / 3).
+struct HeldTerms {
+    /// μ Σ_q φ(x_q) of the viscous block.
+    viscosity: f64,
+    /// 3 ρ τ_c of LSIC.
+    lsic: f64,
+    /// 3 τ / ρ times the grains' factor of ∇p, of PSPG's pressure block.
+    pspg: f64,
+}
+
+/// Adds the blocks of `HeldTerms`: viscous μ φ (δ_ik ∇N_a·∇N_b + ∂_i N_b ∂_k N_a), LSIC
+/// ρ τ_c ∂_i N_a ∂_k N_b, the Galerkin divergence N_a ∂_k N_b and pressure gradient
+/// −N_b ∂_i N_a, and PSPG's τ/ρ ∇N_a·∇N_b, each times w.
+#[allow(clippy::needless_range_loop)]
+fn add_held_terms(tri: &P1Triangle, held: &HeldTerms, jacobian: &mut ElementMatrix) {
+    let g = &tri.grad;
+    let weight = tri.area / 3.0;
+    for a in 0..3 {
+        for b in 0..3 {
+            let gg = g[a].dot(&g[b]);
+            for k in 0..2 {
+                for i in 0..2 {
+                    let delta = if i == k { 1.0 } else { 0.0 };
+                    jacobian[3 * a + i][3 * b + k] += weight
+                        * (held.viscosity * (delta * gg + g[b][i] * g[a][k])
+                            + held.lsic * g[a][i] * g[b][k]);
+                }
+                jacobian[3 * a + 2][3 * b + k] += weight * g[b][k];
+                jacobian[3 * a + k][3 * b + 2] -= weight * g[a][k];
+            }
+            jacobian[3 * a + 2][3 * b + 2] += weight * held.pspg * gg;
+        }
     }
 }
 
