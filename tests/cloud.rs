@@ -1,8 +1,8 @@
 //! MigFlow's falling cloud (`cases/cloud.toml`) against MigFlow 1.4's own run of the same
 //! case (`docs/data/migflow_cloud.csv`): its fall distance stays within 10 % of MigFlow's
 //! at 2, 4, 6, 8 and 10 s, and its width (2σ_x) within 10 % over the first 6 s
-//! (docs/validation.md gives the whole run: the fall drifts to −9.2 % at 10 s, the width
-//! to −9.4 %). The whole 10 s is the longest test of the suite, about two minutes.
+//! (docs/validation.md gives the whole run: the fall drifts to −9.1 % at 10 s, the width
+//! to −9.6 %). The whole 10 s is the longest test of the suite, about two minutes.
 
 mod common;
 
