@@ -54,6 +54,13 @@ pub struct Scene<'a> {
     pub walls: &'a [Wall],
     pub materials: &'a Materials,
     pub dt: f64,
+    /// The overlap a contact may keep (m): see `slop`.
+    pub slop: f64,
+}
+
+/// The overlap a contact may keep, from the contact tolerance: none yet.
+pub fn slop(_tolerance: f64) -> f64 {
+    0.0
 }
 
 #[derive(Default)]

@@ -423,6 +423,7 @@ impl ContactSolver for Nscd {
             walls: problem.walls,
             materials: problem.materials,
             dt: problem.dt,
+            slop: crate::contacts::slop(self.settings.tolerance),
         };
         self.set
             .detect(&scene, &self.bodies, problem.alert_distance);
