@@ -32,7 +32,8 @@ pub struct Contact {
     pub j: u32,
     /// Unit normal from i towards j.
     pub normal: Vec2,
-    /// Normal velocity the contact must not fall below: −(gap/dt + wall normal speed).
+    /// Normal velocity the contact must not fall below: −((gap − target)/dt + wall normal
+    /// speed), the target gap clamp(gap, −s, 0) of the slop s (`SLOP_TOLERANCES`).
     pub bias_n: f64,
     /// Tangential velocity of the wall's surface at the contact (0 between grains),
     /// added to u_t.
@@ -44,6 +45,10 @@ pub struct Contact {
     pub wnn_dt: f64,
     pub wtt_dt: f64,
     pub mu: f64,
+    /// The overlap the contact keeps at its target, −clamp(g, −s, 0) ≥ 0 (m): the
+    /// convergence measure adds it to a violation (`solver::correction`), so that an
+    /// accepted solve leaves no overlap above the tolerance.
+    pub slack: f64,
     pub normal_impulse: f64,
     pub tangent_impulse: f64,
 }
@@ -61,6 +66,13 @@ pub struct Scene<'a> {
 /// The overlap a contact may keep, from the contact tolerance: none yet.
 pub fn slop(_tolerance: f64) -> f64 {
     0.0
+}
+
+/// The gap a contact of gap g must keep at the end of the step: 0 when open, g itself
+/// (not deeper) for an overlap within the slop s, −s for a deeper one: clamp(g, −s, 0).
+#[inline]
+fn target_gap(gap: f64, slop: f64) -> f64 {
+    gap.clamp(-slop, 0.0)
 }
 
 #[derive(Default)]
@@ -198,7 +210,9 @@ impl ContactSet {
             .friction(grains.material[i], grains.material[j]);
         let key = ((a as u64) << 32) | b as u64;
         let dt = scene.dt;
-        self.push(bodies, a, b, key, normal, gap / dt, 0.0, mu, dt);
+        let target = target_gap(gap, scene.slop);
+        let bias_n = (gap - target) / dt;
+        self.push(bodies, a, b, key, normal, [bias_n, 0.0, -target], mu, dt);
     }
 
     fn push_wall(
@@ -211,13 +225,14 @@ impl ContactSet {
         let (wall, k) = (&scene.walls[w as usize], i as usize);
         let free = bodies[k].velocity;
         let predicted = predicted_proximity(wall, grains.position[k], grains.radius[k], free, dt);
+        let target = target_gap(near.gap, scene.slop);
         let near = predicted.unwrap_or(near);
         let surface = wall.surface_velocity(near.point);
         // The velocity about which the end-of-step gap is linearised: the grain's own free
         // velocity about its predicted position (concave walls), or the wall's surface
         // (exact for flat and convex walls).
         let reference = if predicted.is_some() { free } else { surface };
-        let bias_n = near.gap / dt + reference.dot(&near.normal);
+        let bias_n = (near.gap - target) / dt + reference.dot(&near.normal);
         let mu = scene.materials.friction(grains.material[k], wall.material);
         let key = WALL_FLAG | ((i as u64) << 32) | w as u64;
         let bias_t = surface.dot(&perp(near.normal));
@@ -228,8 +243,7 @@ impl ContactSet {
             static_body,
             key,
             near.normal,
-            bias_n,
-            bias_t,
+            [bias_n, bias_t, -target],
             mu,
             dt,
         );
@@ -243,8 +257,7 @@ impl ContactSet {
         j: u32,
         key: u64,
         normal: Vec2,
-        bias_n: f64,
-        bias_t: f64,
+        [bias_n, bias_t, slack]: [f64; 3],
         mu: f64,
         dt: f64,
     ) {
@@ -264,8 +277,26 @@ impl ContactSet {
             wnn_dt: wnn * dt,
             wtt_dt: wtt * dt,
             mu,
+            slack,
             normal_impulse: 0.0,
             tangent_impulse: 0.0,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::target_gap;
+
+    /// The end-of-step gap asked of a contact: an open one closes at most to contact, an
+    /// overlap within the slop is kept, a deeper one goes back to the slop.
+    #[test]
+    fn overlaps_within_the_slop_stay_and_deeper_ones_go_back_to_it() {
+        let s = 1e-6;
+        assert_eq!(target_gap(2e-6, s), 0.0);
+        assert_eq!(target_gap(-0.4e-6, s), -0.4e-6);
+        assert_eq!(target_gap(-3e-6, s), -s);
+        // Without a slop the law is the old one: every overlap removed.
+        assert_eq!(target_gap(-3e-6, 0.0), 0.0);
     }
 }

@@ -152,10 +152,13 @@ pub(crate) fn local_solve(
     (dpn, pt - pt_old)
 }
 
-/// The relative displacement over the step (m) that an impulse change corrects.
+/// The relative displacement over the step (m) that an impulse change corrects; where
+/// the normal impulse must grow (Δp_n > 0), the overlap the step would end with: the
+/// violation plus the slop the contact keeps (`Contact::slack`).
 #[inline(always)]
 pub(crate) fn correction(c: &Contact, dpn: f64, dpt: f64) -> f64 {
-    (dpn.abs() * c.wnn_dt).max(dpt.abs() * c.wtt_dt)
+    let kept = if dpn > 0.0 { c.slack } else { 0.0 };
+    (dpn.abs() * c.wnn_dt + kept).max(dpt.abs() * c.wtt_dt)
 }
 
 /// One local solve of `c`, applied; returns the relative displacement it corrected (m).
