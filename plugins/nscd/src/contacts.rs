@@ -63,9 +63,19 @@ pub struct Scene<'a> {
     pub slop: f64,
 }
 
-/// The overlap a contact may keep, from the contact tolerance: none yet.
-pub fn slop(_tolerance: f64) -> f64 {
-    0.0
+/// The slop s, in contact tolerances: an overlap within s is left in place (neither
+/// deepened nor pushed apart) and a deeper one is pushed back to s, as Box2D's linear
+/// slop. A contact law that removes every overlap within the step cannot be met where
+/// grains are wedged between immovable bodies that froze their overlaps (the obstacle
+/// channel's held grains, docs/validation.md); with the slop it asks nothing of them.
+/// The convergence measure counts the overlap kept (`solver::correction`), so no
+/// accepted solve leaves an overlap above the tolerance. 0.5: at 0.25 the full-size dry
+/// channel still stalled at t = 0.26 s (docs/validation.md, obstacle channel).
+pub const SLOP_TOLERANCES: f64 = 0.5;
+
+/// The overlap s a contact may keep (m), from the contact tolerance.
+pub fn slop(tolerance: f64) -> f64 {
+    SLOP_TOLERANCES * tolerance
 }
 
 /// The gap a contact of gap g must keep at the end of the step: 0 when open, g itself
