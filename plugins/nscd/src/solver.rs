@@ -6,8 +6,9 @@
 //! an impulse P = p_n n + p_t t on j (−P on i) changes them by
 //!   Δu_n = W_nn Δp_n,  W_nn = 1/m_i + 1/m_j                             (seed eq. 1)
 //!   Δu_t = W_tt Δp_t,  W_tt = W_nn + r_i²/I_i + r_j²/I_j = Σ (1 + 1/a)/m   (seed eq. 2)
-//! Non-penetration at the end of the step, gap + dt u_n ≥ 0, complementary to p_n ≥ 0:
-//!   p_n ← max(0, p_n − (u_n + gap/dt) / W_nn).
+//! Non-penetration at the end of the step, gap + dt u_n ≥ g*, complementary to p_n ≥ 0,
+//! with g* = clamp(gap, −s, 0) the target gap of the slop s (`contacts::slop`):
+//!   p_n ← max(0, p_n − (u_n + (gap − g*)/dt) / W_nn).
 //! Coulomb: p_t ← proj_[−μ p_n, μ p_n](p_t − u_t / W_tt), relaxed by ω.
 //! The sliding impulse is μ p_n (the printed algorithm clamps a velocity to μ δv_n), and
 //! ω_i changes by −r_i Δp_t / I_i (the printed one divides by r_j).
