@@ -1,5 +1,5 @@
 //! The shipped dry channel (`cases/obstacle_channel_dry.toml`: 6 × 40 cm, 470 grains,
-//! R = 1 cm) over 6 s, about one pass of every grain through the recycling: the count is
+//! R = 1 cm) over 9 s, about 1.5 passes of every grain through the recycling: the count is
 //! conserved, and the flow is statistically steady, the means of three successive
 //! windows of its steady part agreeing within 3 combined standard errors
 //! (`statistics::successive_windows`), each to within 5 % of its mean.
@@ -14,7 +14,7 @@ const GRAINS: f64 = 470.0;
 fn the_dry_channel_conserves_its_grains_and_reaches_a_steady_state() {
     let case = common::case("obstacle_channel_dry.toml");
     let sets = [
-        "case.end_time=6",
+        "case.end_time=9",
         "case.output_every=0.02",
         "case.vtk=false",
     ];

@@ -59,8 +59,8 @@ pub struct Scene<'a> {
     pub walls: &'a [Wall],
     pub materials: &'a Materials,
     pub dt: f64,
-    /// The overlap a contact may keep (m): see `slop`.
-    pub slop: f64,
+    /// The contact tolerance (m), from which the slops follow (`slop`, `held_slop`).
+    pub tolerance: f64,
 }
 
 /// The slop s, in contact tolerances: an overlap within s is left in place (neither
@@ -76,6 +76,15 @@ pub const SLOP_TOLERANCES: f64 = 0.5;
 /// The overlap s a contact may keep (m), from the contact tolerance.
 pub fn slop(tolerance: f64) -> f64 {
     SLOP_TOLERANCES * tolerance
+}
+
+/// The slop of a pair with an immovable (held) grain: the whole tolerance. An accepted
+/// step may leave an overlap up to the tolerance, and a held grain cannot give way, so a
+/// grain wedged between two held grains whose overlaps exceed s could not meet both
+/// targets; asking no more than the tolerance keeps "stay put" a solution. The obstacle
+/// channel's immersed stream at μ ≥ 0.5 stopped so (docs/validation.md).
+pub fn held_slop(tolerance: f64) -> f64 {
+    tolerance
 }
 
 /// The gap a contact of gap g must keep at the end of the step: 0 when open, g itself
@@ -220,7 +229,13 @@ impl ContactSet {
             .friction(grains.material[i], grains.material[j]);
         let key = ((a as u64) << 32) | b as u64;
         let dt = scene.dt;
-        let target = target_gap(gap, scene.slop);
+        let held = grains.inv_mass[i] == 0.0 || grains.inv_mass[j] == 0.0;
+        let slop = if held {
+            held_slop(scene.tolerance)
+        } else {
+            slop(scene.tolerance)
+        };
+        let target = target_gap(gap, slop);
         let bias_n = (gap - target) / dt;
         self.push(bodies, a, b, key, normal, [bias_n, 0.0, -target], mu, dt);
     }
@@ -235,7 +250,7 @@ impl ContactSet {
         let (wall, k) = (&scene.walls[w as usize], i as usize);
         let free = bodies[k].velocity;
         let predicted = predicted_proximity(wall, grains.position[k], grains.radius[k], free, dt);
-        let target = target_gap(near.gap, scene.slop);
+        let target = target_gap(near.gap, slop(scene.tolerance));
         let near = predicted.unwrap_or(near);
         let surface = wall.surface_velocity(near.point);
         // The velocity about which the end-of-step gap is linearised: the grain's own free

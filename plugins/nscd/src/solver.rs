@@ -435,7 +435,7 @@ impl ContactSolver for Nscd {
             walls: problem.walls,
             materials: problem.materials,
             dt: problem.dt,
-            slop: crate::contacts::slop(self.settings.tolerance),
+            tolerance: self.settings.tolerance,
         };
         self.set
             .detect(&scene, &self.bodies, problem.alert_distance);
