@@ -1,5 +1,6 @@
 //! PNG plots shared by the binary (`sablier sweep`) and the benchmarks: the embedded
-//! font, the legend box, and a plot of means with error bars against one parameter.
+//! font, the legend box, a plot of means with error bars against one parameter, bar
+//! charts, and log–log curves.
 
 use std::path::Path;
 use std::sync::Once;
@@ -204,6 +205,64 @@ pub fn bar_chart(path: &Path, caption: &str, y_desc: &str, bars: &[Bar]) -> Plot
             ("sans-serif", 16),
         )
     }))?;
+    root.present()?;
+    Ok(())
+}
+
+/// One curve of a log–log plot: its label and its points (x, y), both positive.
+pub struct LogCurve {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Plots each curve as a line with markers on logarithmic x and y axes, into `path`
+/// (900 × 600): a cost against a size, where a power law is a straight line.
+pub fn log_log_plot(
+    path: &Path,
+    caption: &str,
+    x_label: &str,
+    y_label: &str,
+    curves: &[LogCurve],
+) -> PlotResult {
+    register_font();
+    let all = curves.iter().flat_map(|c| c.points.iter());
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    for &(x, y) in all.filter(|(x, y)| *x > 0.0 && *y > 0.0) {
+        (x0, x1) = (x0.min(x), x1.max(x));
+        (y0, y1) = (y0.min(y), y1.max(y));
+    }
+    if x0 > x1 {
+        return Err("nothing to plot".into());
+    }
+    let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(
+            (x0 / 1.5..x1 * 1.5).log_scale(),
+            (y0 / 2.0..y1 * 4.0).log_scale(),
+        )?;
+    chart
+        .configure_mesh()
+        .label_style(("sans-serif", 16))
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .draw()?;
+    for (k, curve) in curves.iter().enumerate() {
+        let colour = Palette99::pick(k).to_rgba();
+        let points = curve.points.iter().copied();
+        chart
+            .draw_series(LineSeries::new(points.clone(), colour.stroke_width(2)))?
+            .label(curve.label.clone())
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 20, y)], colour));
+        chart.draw_series(points.map(|p| Circle::new(p, 4, colour.filled())))?;
+    }
+    draw_legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     root.present()?;
     Ok(())
 }
