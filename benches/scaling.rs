@@ -10,7 +10,8 @@
 //!
 //! The figure of merit is wall time per simulated second (not per step: a smaller dt must
 //! not look cheaper), for each phase, against N on log–log axes, with the fitted
-//! exponent. `SABLIER_BENCH_SCALING_N` lists the sizes (default `1000,10000,100000`).
+//! exponent; the process's CPU time beside it moves less with the load of a shared
+//! machine. `SABLIER_BENCH_SCALING_N` lists the sizes (default `1000,10000,100000`).
 //! Writes `benches/results/scaling.csv` (one row per size and phase) and `scaling.png`.
 
 mod common;
@@ -24,13 +25,21 @@ use sablier::plot::{LogCurve, log_log_plot};
 /// Simulated seconds of rest after the settling phase.
 const REST_TIME: f64 = 0.1;
 
-/// One bed's run: wall times and steps at the end of each phase.
+/// Wall seconds, CPU seconds and steps since the start of a run.
+#[derive(Clone, Copy)]
+struct Mark {
+    wall: f64,
+    cpu: f64,
+    steps: u64,
+}
+
+/// One bed's run.
 struct Bed {
     grains: usize,
     settle_time: f64,
-    /// Wall seconds and steps at the end of settling, and at the end (when reached).
-    settled: Option<(f64, u64)>,
-    rested: Option<(f64, u64)>,
+    /// At the end of settling, and at the end of the run (when reached).
+    settled: Option<Mark>,
+    rested: Option<Mark>,
     retried_steps: u64,
     rejected_share: f64,
     max_overlap_over_tolerance: f64,
@@ -39,12 +48,14 @@ struct Bed {
     status: String,
 }
 
-const HEADER: [&str; 11] = [
+const HEADER: [&str; 13] = [
     "grains",
     "phase",
     "simulated_s",
     "wall_s",
     "wall_per_simulated_s",
+    "cpu_s",
+    "cpu_per_simulated_s",
     "steps",
     "kinetic_energy_over_peak",
     "retried_steps_whole_run",
@@ -52,6 +63,8 @@ const HEADER: [&str; 11] = [
     "max_overlap_over_tolerance",
     "status",
 ];
+
+const PHASES: [&str; 2] = ["settling", "rest"];
 
 fn main() {
     let sizes: Vec<usize> = std::env::var("SABLIER_BENCH_SCALING_N")
@@ -68,13 +81,12 @@ fn main() {
     table.print();
     let results = common::results_dir();
     let csv = table.write_csv(&results.join("scaling.csv"));
-    for (phase, points) in [
-        ("settling", phase_points(&beds, 0)),
-        ("rest", phase_points(&beds, 1)),
-    ] {
-        match fitted_exponent(&points) {
-            Some(e) => println!("{phase}: wall per simulated second ∝ N^{e:.2}"),
-            None => println!("{phase}: fewer than two sizes completed, no exponent"),
+    for (which, phase) in PHASES.iter().enumerate() {
+        for (cpu, clock) in [(false, "wall"), (true, "CPU")] {
+            match fitted_exponent(&phase_points(&beds, which, cpu)) {
+                Some(e) => println!("{phase}: {clock} time per simulated second ∝ N^{e:.2}"),
+                None => println!("{phase}: fewer than two sizes got through, no exponent"),
+            }
         }
     }
     let png = results.join("scaling.png");
@@ -106,10 +118,14 @@ fn run_bed(grains: usize) -> Bed {
     let out = common::scratch(&format!("scaling_{grains}"));
     let (_, mut sim) = sablier::load_case(&case, &overrides(grains, settle_time))
         .unwrap_or_else(|e| panic!("{}: {e}", case.display()));
-    let start = Instant::now();
+    let (start, cpu_start) = (Instant::now(), common::cpu_seconds());
     let (mut settled, mut rested) = (None, None);
     let mut progress = |p: sablier::framework::run::Progress| {
-        let mark = Some((common::seconds_since(start), p.steps));
+        let mark = Some(Mark {
+            wall: common::seconds_since(start),
+            cpu: common::cpu_seconds() - cpu_start,
+            steps: p.steps,
+        });
         if settled.is_none() && p.time >= settle_time * (1.0 - 1e-9) {
             settled = mark;
         } else if p.time >= p.end_time * (1.0 - 1e-9) {
@@ -118,11 +134,9 @@ fn run_bed(grains: usize) -> Bed {
     };
     let summary = sablier::framework::run::run(&mut sim, &out, &case, &mut progress)
         .unwrap_or_else(|e| panic!("{}: {e}", case.display()));
-    let (accepted, rejected) = (
-        summary.solver.contact_updates,
-        summary.solver.rejected_updates,
-    );
-    let tolerance = summary.solver.tolerance.expect("NSCD has a tolerance");
+    let solver = &summary.solver;
+    let updates = solver.contact_updates + solver.rejected_updates;
+    let tolerance = solver.tolerance.expect("NSCD has a tolerance");
     println!(
         "{grains} grains: {} after {:.1} s",
         summary.status,
@@ -133,11 +147,11 @@ fn run_bed(grains: usize) -> Bed {
         settle_time,
         settled,
         rested,
-        retried_steps: summary.solver.retried_steps,
-        rejected_share: rejected as f64 / (accepted + rejected).max(1) as f64,
+        retried_steps: solver.retried_steps,
+        rejected_share: solver.rejected_updates as f64 / updates.max(1) as f64,
         max_overlap_over_tolerance: max_overlap(&out) / tolerance,
         energy_ratios: energy_ratios(&out, [settle_time, settle_time + REST_TIME]),
-        status: summary.error.unwrap_or(summary.status),
+        status: summary.error.clone().unwrap_or(summary.status.clone()),
     }
 }
 
@@ -150,8 +164,8 @@ fn max_overlap(out: &Path) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The kinetic energy over its peak at the outputs nearest to `times` (NaN where the run
-/// stopped before).
+/// The kinetic energy over its peak at the outputs at `times` (NaN where the run stopped
+/// before).
 fn energy_ratios(out: &Path, times: [f64; 2]) -> [f64; 2] {
     let series = common::Series::read(&out.join("series.csv"));
     let (t, energy) = (series.numbers("t"), series.numbers("kinetic_energy"));
@@ -163,28 +177,39 @@ fn energy_ratios(out: &Path, times: [f64; 2]) -> [f64; 2] {
     })
 }
 
-/// (simulated seconds, wall seconds, steps) of phase 0 (settling) or 1 (rest).
-fn phase(bed: &Bed, which: usize) -> Option<(f64, f64, u64)> {
-    let (wall, steps) = match which {
-        0 => bed.settled?,
-        _ => {
-            let (w0, s0) = bed.settled?;
-            let (w1, s1) = bed.rested?;
-            (w1 - w0, s1 - s0)
-        }
+/// Simulated seconds and the cost over phase 0 (settling) or 1 (rest), if reached.
+fn phase(bed: &Bed, which: usize) -> Option<(f64, Mark)> {
+    let zero = Mark {
+        wall: 0.0,
+        cpu: 0.0,
+        steps: 0,
+    };
+    let (from, to) = match which {
+        0 => (zero, bed.settled?),
+        _ => (bed.settled?, bed.rested?),
     };
     let simulated = if which == 0 {
         bed.settle_time
     } else {
         REST_TIME
     };
-    Some((simulated, wall, steps))
+    let cost = Mark {
+        wall: to.wall - from.wall,
+        cpu: to.cpu - from.cpu,
+        steps: to.steps - from.steps,
+    };
+    Some((simulated, cost))
 }
 
-/// (N, wall per simulated second) of the beds that finished phase `which`.
-fn phase_points(beds: &[Bed], which: usize) -> Vec<(f64, f64)> {
+/// (N, seconds per simulated second) of the beds that got through phase `which`, in wall
+/// or in CPU time.
+fn phase_points(beds: &[Bed], which: usize, cpu: bool) -> Vec<(f64, f64)> {
     beds.iter()
-        .filter_map(|b| phase(b, which).map(|(sim, wall, _)| (b.grains as f64, wall / sim)))
+        .filter_map(|b| {
+            let (simulated, cost) = phase(b, which)?;
+            let seconds = if cpu { cost.cpu } else { cost.wall };
+            Some((b.grains as f64, seconds / simulated))
+        })
         .collect()
 }
 
@@ -206,16 +231,19 @@ fn fitted_exponent(points: &[(f64, f64)]) -> Option<f64> {
 fn table(beds: &[Bed]) -> Table {
     let mut table = Table::new(&HEADER);
     for bed in beds {
-        for (which, name) in [(0, "settling"), (1, "rest")] {
-            let cells = match phase(bed, which) {
-                Some((sim, wall, steps)) => [cell(sim, 3), cell(wall, 4), cell(wall / sim, 4)]
-                    .into_iter()
-                    .chain([text(steps)])
-                    .collect(),
-                None => vec![String::new(); 4],
-            };
-            let mut row = vec![text(bed.grains), name.to_owned()];
-            row.extend(cells);
+        for (which, name) in PHASES.iter().enumerate() {
+            let mut row = vec![text(bed.grains), name.to_string()];
+            row.extend(match phase(bed, which) {
+                Some((sim, cost)) => vec![
+                    cell(sim, 3),
+                    cell(cost.wall, 4),
+                    cell(cost.wall / sim, 4),
+                    cell(cost.cpu, 4),
+                    cell(cost.cpu / sim, 4),
+                    text(cost.steps),
+                ],
+                None => vec![String::new(); 6],
+            });
             row.extend([
                 cell(bed.energy_ratios[which], 3),
                 text(bed.retried_steps),
@@ -230,15 +258,21 @@ fn table(beds: &[Bed]) -> Table {
 }
 
 fn plot(beds: &[Bed], path: &Path) -> sablier::plot::PlotResult {
-    let curve = |which: usize, name: &str| {
-        let points = phase_points(beds, which);
+    let curve = |which: usize, cpu: bool| {
+        let points = phase_points(beds, which, cpu);
         let exponent = fitted_exponent(&points).map_or(String::new(), |e| format!(", N^{e:.2}"));
+        let clock = if cpu { "CPU" } else { "wall" };
         LogCurve {
-            label: format!("{name}{exponent}"),
+            label: format!("{}, {clock}{exponent}", PHASES[which]),
             points,
         }
     };
-    let curves = [curve(0, "settling"), curve(1, "at rest")];
+    let curves = [
+        curve(0, false),
+        curve(1, false),
+        curve(0, true),
+        curve(1, true),
+    ];
     let caption = "Settling beds at defaults: cost against size";
-    log_log_plot(path, caption, "grains N", "wall s per simulated s", &curves)
+    log_log_plot(path, caption, "grains N", "s per simulated s", &curves)
 }

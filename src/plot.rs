@@ -139,6 +139,16 @@ pub fn error_bar_plot(
     Ok(())
 }
 
+/// A logarithmic axis's label: only at 1, 2 and 5 times a power of ten, so that the
+/// labels of a decade do not run into one another.
+fn one_two_five(value: f64) -> String {
+    let mantissa = value / 10f64.powf(value.log10().floor());
+    match [1.0, 2.0, 5.0].iter().any(|m| (mantissa - m).abs() < 1e-6) {
+        true => tick(value),
+        false => String::new(),
+    }
+}
+
 /// An axis label: plain for moderate magnitudes, else in scientific notation.
 fn tick(value: f64) -> String {
     match value.abs() {
@@ -248,8 +258,8 @@ pub fn log_log_plot(
     chart
         .configure_mesh()
         .label_style(("sans-serif", 16))
-        .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .x_label_formatter(&|v| one_two_five(*v))
+        .y_label_formatter(&|v| one_two_five(*v))
         .x_desc(x_label)
         .y_desc(y_label)
         .draw()?;

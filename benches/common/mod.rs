@@ -82,6 +82,19 @@ pub fn seconds_since(start: Instant) -> f64 {
     start.elapsed().as_secs_f64()
 }
 
+/// CPU seconds (user plus system) this process has used, all its threads together: on a
+/// shared machine it moves less with the load than the wall time does.
+pub fn cpu_seconds() -> f64 {
+    // SAFETY: getrusage writes one plain struct that we own.
+    let usage = unsafe {
+        let mut usage = std::mem::zeroed::<libc::rusage>();
+        libc::getrusage(libc::RUSAGE_SELF, &mut usage);
+        usage
+    };
+    let seconds = |t: libc::timeval| t.tv_sec as f64 + 1e-6 * t.tv_usec as f64;
+    seconds(usage.ru_utime) + seconds(usage.ru_stime)
+}
+
 /// Median of `values` (mean of the two middle ones for an even count).
 pub fn median(values: &[f64]) -> f64 {
     let mut sorted = values.to_vec();
