@@ -7,7 +7,9 @@ use sablier_framework::Vec2;
 use crate::boundary::{Conditions, VelocityCondition};
 use crate::coupling::ElementCoupling;
 use crate::element::P1Triangle;
-use crate::kernel::{ElementMatrix, ElementState, Stabilisation, StepConstants, element_system};
+use crate::kernel::{
+    ElementMatrix, ElementState, Stabilisation, StepConstants, element_residual, element_system,
+};
 use crate::pattern::Pattern;
 
 /// Nodal fields of the fluid.
@@ -90,6 +92,8 @@ pub struct Iterate<'a> {
     pub refresh_stabilisation: bool,
     /// The grains' terms per triangle, when grains are coupled.
     pub grains: Option<&'a [ElementCoupling]>,
+    /// Assemble the Jacobian too (else the matrix values are left as they are).
+    pub jacobian: bool,
 }
 
 /// Fills `values` (the matrix, in the pattern's order) and `system`.
@@ -107,8 +111,11 @@ pub fn assemble(
         conditions,
         refresh_stabilisation,
         grains,
+        jacobian: with_jacobian,
     } = iterate;
-    values.fill(0.0);
+    if *with_jacobian {
+        values.fill(0.0);
+    }
     system.residual.fill(0.0);
     system.reaction.fill(Vec2::zeros());
     let scatter = Scatter {
@@ -129,22 +136,36 @@ pub fn assemble(
             }
             let mut residual = [0.0; 9];
             let mut jacobian: ElementMatrix = [[0.0; 9]; 9];
-            element_system(
-                tri,
-                &state,
-                constants,
-                stab,
-                coupled,
-                &mut residual,
-                &mut jacobian,
-            );
+            if *with_jacobian {
+                element_system(
+                    tri,
+                    &state,
+                    constants,
+                    stab,
+                    coupled,
+                    &mut residual,
+                    &mut jacobian,
+                );
+            } else {
+                element_residual(tri, &state, constants, stab, coupled, &mut residual);
+            }
             constrain_rows(tri, conditions, &scatter, &mut residual, &mut jacobian);
             // SAFETY: see `Scatter`.
-            unsafe { scatter_element(pattern, t, tri, &scatter, &residual, &jacobian) };
+            unsafe {
+                scatter_element(
+                    pattern,
+                    t,
+                    tri,
+                    &scatter,
+                    &residual,
+                    &jacobian,
+                    *with_jacobian,
+                )
+            };
         });
     }
     open_boundary_traction(conditions, system);
-    constraint_equations(pattern, fields, conditions, values, system);
+    constraint_equations(pattern, fields, conditions, values, system, *with_jacobian);
 }
 
 /// Traction −p₀ n on open boundaries: the weak form gains ∫_Γ p₀ n·v, exact for P1 as
@@ -233,11 +254,15 @@ unsafe fn scatter_element(
     scatter: &Scatter,
     residual: &[f64; 9],
     jacobian: &ElementMatrix,
+    with_jacobian: bool,
 ) {
     let rank = &pattern.rank[t];
     for (a, &node_a) in tri.nodes.iter().enumerate() {
         for i in 0..3 {
             unsafe { *scatter.residual.add(3 * node_a + i) += residual[3 * a + i] };
+        }
+        if !with_jacobian {
+            continue;
         }
         for (b, &node_b) in tri.nodes.iter().enumerate() {
             for k in 0..3 {
@@ -257,7 +282,13 @@ fn constraint_equations(
     conditions: &Conditions,
     values: &mut [f64],
     system: &mut System,
+    with_jacobian: bool,
 ) {
+    let mut set = |position: usize, value: f64| {
+        if with_jacobian {
+            values[position] = value;
+        }
+    };
     let diagonal = |node: usize, row: usize, col: usize| {
         pattern.position(node, col, pattern.self_rank[node], row)
     };
@@ -267,20 +298,20 @@ fn constraint_equations(
             VelocityCondition::Free => {}
             VelocityCondition::Fixed(value) => {
                 for c in 0..2 {
-                    values[diagonal(node, c, c)] = 1.0;
+                    set(diagonal(node, c, c), 1.0);
                     system.residual[3 * node + c] = u[c] - value[c];
                 }
             }
             VelocityCondition::Slip(n) => {
                 let c = slip_constraint_row(n);
-                values[diagonal(node, c, 0)] = n.x;
-                values[diagonal(node, c, 1)] = n.y;
+                set(diagonal(node, c, 0), n.x);
+                set(diagonal(node, c, 1), n.y);
                 system.residual[3 * node + c] = n.dot(&u);
             }
         }
     }
     if let Some(node) = conditions.pressure_pin {
-        values[diagonal(node, 2, 2)] = 1.0;
+        set(diagonal(node, 2, 2), 1.0);
         system.residual[3 * node + 2] = fields.pressure[node];
     }
 }

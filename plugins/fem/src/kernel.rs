@@ -113,8 +113,34 @@ impl Stabilisation {
 /// pressure then has a zero Galerkin residual), and the strong residual of SUPG/PSPG
 /// takes the element's solid fraction: both vanish at hydrostatic rest.
 // Index loops follow the tensor notation of the equations (a, b nodes; i, j, k axes).
-#[allow(clippy::needless_range_loop)]
 pub fn element_system(
+    tri: &P1Triangle,
+    state: &ElementState,
+    c: &StepConstants,
+    stab: &Stabilisation,
+    grains: Option<&ElementCoupling>,
+    residual: &mut ElementVector,
+    jacobian: &mut ElementMatrix,
+) {
+    element_terms::<true>(tri, state, c, stab, grains, residual, jacobian);
+}
+
+/// `element_system`'s residual alone, the same bits (its operations are the same).
+pub fn element_residual(
+    tri: &P1Triangle,
+    state: &ElementState,
+    c: &StepConstants,
+    stab: &Stabilisation,
+    grains: Option<&ElementCoupling>,
+    residual: &mut ElementVector,
+) {
+    let mut unused = [[0.0; 9]; 9];
+    element_terms::<false>(tri, state, c, stab, grains, residual, &mut unused);
+}
+
+/// The residual, and the Jacobian if `JACOBIAN` (else `jacobian` is left as it is).
+#[allow(clippy::needless_range_loop)]
+fn element_terms<const JACOBIAN: bool>(
     tri: &P1Triangle,
     state: &ElementState,
     c: &StepConstants,
@@ -153,6 +179,7 @@ pub fn element_system(
         std::array::from_fn(|b| grains.map_or(0.0, |e| e.strong_drag(b, tri.area)));
     // Σ_q φ(x_q), for the viscous block integrated after the loop.
     let mut phi_sum = 0.0;
+    let coupled = grains.is_some();
     for n in QUADRATURE {
         let at = |v: &[Vec2; 3]| n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
         let at_s = |v: &[f64; 3]| n[0] * v[0] + n[1] * v[1] + n[2] * v[2];
@@ -210,8 +237,14 @@ pub fn element_system(
             residual[3 * a + 2] +=
                 weight * (n[a] * (dphi_dt + div_u) + tau / rho * g[a].dot(&strong));
         }
+        if coupled {
+            conservative_convection::<JACOBIAN>(weight * rho / phi, u, n, g, residual, jacobian);
+        }
+        phi_sum += phi;
+        if !JACOBIAN {
+            continue;
+        }
         // d local_i / d u_{b,k} (Galerkin) and d strong_i / d u_{b,k}.
-        let coupled = grains.is_some();
         // The Jacobian takes reciprocals (the residual, which defines the solution, keeps
         // its divisions): the derivative's round-off only moves Newton's path.
         let inv_phi = 1.0 / phi;
@@ -242,10 +275,6 @@ pub fn element_system(
                 d_strong[b][k][k] += strong_drag[b];
             }
         }
-        if coupled {
-            conservative_convection(weight * rho / phi, u, n, g, residual, jacobian);
-        }
-        phi_sum += phi;
         for a in 0..3 {
             for b in 0..3 {
                 for k in 0..2 {
@@ -264,19 +293,21 @@ pub fn element_system(
             }
         }
     }
-    let held = HeldTerms {
-        viscosity: mu * phi_sum,
-        lsic: 3.0 * rho * tau_c,
-        pspg: 3.0 * tau / rho * pressure_factor,
-    };
-    add_held_terms(tri, &held, jacobian);
+    if JACOBIAN {
+        let held = HeldTerms {
+            viscosity: mu * phi_sum,
+            lsic: 3.0 * rho * tau_c,
+            pspg: 3.0 * tau / rho * pressure_factor,
+        };
+        add_held_terms(tri, &held, jacobian);
+    }
     if let Some(e) = grains {
         for a in 0..3 {
             for i in 0..2 {
                 residual[3 * a + i] -= weight * e.node_porosity[a] * rho * c.gravity[i];
             }
         }
-        e.add_galerkin(tri, &state.velocity, grad_p, residual, jacobian);
+        e.add_galerkin::<JACOBIAN>(tri, &state.velocity, grad_p, residual, jacobian);
     }
 }
 
@@ -321,7 +352,7 @@ fn add_held_terms(tri: &P1Triangle, held: &HeldTerms, jacobian: &mut ElementMatr
 /// shape values `n` there) and its derivative in u: Σ_a ∂_j N_a = 0, so the term moves no
 /// momentum in total.
 #[allow(clippy::needless_range_loop)]
-fn conservative_convection(
+fn conservative_convection<const JACOBIAN: bool>(
     scale: f64,
     u: Vec2,
     n: [f64; 3],
@@ -333,6 +364,9 @@ fn conservative_convection(
         let flux = u.dot(&g[a]);
         for i in 0..2 {
             residual[3 * a + i] -= scale * u[i] * flux;
+            if !JACOBIAN {
+                continue;
+            }
             for b in 0..3 {
                 for k in 0..2 {
                     let delta = if i == k { 1.0 } else { 0.0 };
@@ -341,164 +375,5 @@ fn conservative_convection(
                 }
             }
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn setup() -> (P1Triangle, ElementState, StepConstants) {
-        let points = [
-            Vec2::new(0.0, 0.0),
-            Vec2::new(0.02, 0.003),
-            Vec2::new(0.004, 0.018),
-        ];
-        let tri = P1Triangle::new(&points, [0, 1, 2]);
-        let state = ElementState {
-            velocity: [
-                Vec2::new(0.3, -0.1),
-                Vec2::new(0.5, 0.2),
-                Vec2::new(-0.2, 0.4),
-            ],
-            velocity_old: [
-                Vec2::new(0.25, 0.0),
-                Vec2::new(0.4, 0.1),
-                Vec2::new(0.0, 0.3),
-            ],
-            pressure: [10.0, -4.0, 3.0],
-            porosity: [0.9, 0.6, 0.75],
-            porosity_old: [0.85, 0.65, 0.7],
-            force: [
-                Vec2::new(1.0, 2.0),
-                Vec2::new(-3.0, 0.5),
-                Vec2::new(0.0, 1.0),
-            ],
-        };
-        let c = StepConstants {
-            density: 1000.0,
-            viscosity: 0.05,
-            gravity: Vec2::new(0.0, -9.81),
-            dt: 1e-3,
-            bed_grain_diameter: Some(1e-3),
-        };
-        (tri, state, c)
-    }
-
-    fn residual_of(
-        tri: &P1Triangle,
-        state: &ElementState,
-        c: &StepConstants,
-        stab: &Stabilisation,
-        grains: Option<&ElementCoupling>,
-    ) -> ElementVector {
-        let mut r = [0.0; 9];
-        element_system(tri, state, c, stab, grains, &mut r, &mut [[0.0; 9]; 9]);
-        r
-    }
-
-    /// Two pieces of a light and a fixed grain, at different points of the triangle.
-    fn grain_pieces(dt: f64) -> ElementCoupling {
-        let mut e = ElementCoupling {
-            node_porosity: [0.8, 0.5, 0.65],
-            ..ElementCoupling::default()
-        };
-        for (weights, inv_mass) in [([0.2, 0.5, 0.3], 1.0 / 3e-4), ([0.6, 0.1, 0.3], 0.0)] {
-            e.add(
-                &crate::coupling::PieceTerms {
-                    weights,
-                    porosity: 0.7,
-                    area: 2e-5,
-                    volume: 5e-5,
-                    gamma: 0.2,
-                    inv_mass,
-                    free_velocity: Vec2::new(0.05, -0.2),
-                },
-                dt,
-            );
-        }
-        e
-    }
-
-    /// The Jacobian is the derivative of the residual at frozen stabilisation: central
-    /// differences agree to 1e-6 of the column scale. A wrong sign or a dropped term in
-    /// any block (convection, drag, SUPG, PSPG, LSIC, viscous) fails this.
-    #[test]
-    #[allow(clippy::needless_range_loop)]
-    fn jacobian_matches_finite_differences() {
-        let (tri, state, c) = setup();
-        let pieces = grain_pieces(c.dt);
-        for grains in [None, Some(&pieces)] {
-            check_jacobian(&tri, &state, &c, grains);
-        }
-    }
-
-    #[allow(clippy::needless_range_loop)]
-    fn check_jacobian(
-        tri: &P1Triangle,
-        state: &ElementState,
-        c: &StepConstants,
-        grains: Option<&ElementCoupling>,
-    ) {
-        let (tri, state, c) = (*tri, *state, *c);
-        let stab = Stabilisation::new(&tri, &state, &c, grains);
-        let mut jacobian = [[0.0; 9]; 9];
-        element_system(
-            &tri,
-            &state,
-            &c,
-            &stab,
-            grains,
-            &mut [0.0; 9],
-            &mut jacobian,
-        );
-        for col in 0..9 {
-            let (a, comp) = (col / 3, col % 3);
-            let step = if comp == 2 { 1e-3 } else { 1e-6 };
-            let shifted = |sign: f64| {
-                let mut s = state;
-                if comp == 2 {
-                    s.pressure[a] += sign * step;
-                } else {
-                    s.velocity[a][comp] += sign * step;
-                }
-                residual_of(&tri, &s, &c, &stab, grains)
-            };
-            let (plus, minus) = (shifted(1.0), shifted(-1.0));
-            let scale = (0..9)
-                .map(|row| jacobian[row][col].abs())
-                .fold(0.0, f64::max);
-            for row in 0..9 {
-                let fd = (plus[row] - minus[row]) / (2.0 * step);
-                assert!(
-                    (fd - jacobian[row][col]).abs() <= 1e-6 * scale,
-                    "J[{row}][{col}] = {} but finite differences give {fd}",
-                    jacobian[row][col]
-                );
-            }
-        }
-    }
-
-    /// Fluid at rest under hydrostatic pressure (φ = 1, no bed, no grains).
-    #[test]
-    fn hydrostatic_rest_has_zero_residual() {
-        let (tri, mut state, mut c) = setup();
-        c.bed_grain_diameter = None;
-        state.velocity = [Vec2::zeros(); 3];
-        state.velocity_old = state.velocity;
-        state.porosity = [1.0; 3];
-        state.porosity_old = state.porosity;
-        state.force = [Vec2::zeros(); 3];
-        let points = [
-            Vec2::new(0.0, 0.0),
-            Vec2::new(0.02, 0.003),
-            Vec2::new(0.004, 0.018),
-        ];
-        state.pressure = points.map(|x| c.density * c.gravity.dot(&x));
-        let stab = Stabilisation::new(&tri, &state, &c, None);
-        let r = residual_of(&tri, &state, &c, &stab, None);
-        // The strong residual vanishes, so the continuity rows (Galerkin ∇·u plus PSPG)
-        // are exactly zero; a sign error between ∇p and φ ρ g in PSPG would not be.
-        assert!((0..3).all(|a| r[3 * a + 2].abs() < 1e-15), "{r:?}");
     }
 }

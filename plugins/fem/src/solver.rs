@@ -250,7 +250,7 @@ impl FemSolver {
         for iteration in 1..=self.newton.max_iterations {
             let clock = Instant::now();
             let refresh = iteration == 1 || report.correction > STABILISATION_HELD_BELOW;
-            self.assemble_at(constants, refresh, grains);
+            self.assemble_at(constants, refresh, true, grains);
             report.assembly_time += clock.elapsed().as_secs_f64();
             let settings = &self.linear.settings;
             let tolerance = match iteration {
@@ -341,7 +341,8 @@ impl FemSolver {
         self.linear.settings = settings;
     }
 
-    /// The Jacobian of the last assembly (constrained rows replaced).
+    /// The Jacobian last assembled (constrained rows replaced): the residual-only
+    /// assembly of `refresh_reactions` leaves it.
     pub fn jacobian(&self) -> SparseColMatRef<'_, usize, f64> {
         self.matrix.as_ref()
     }
@@ -372,22 +373,24 @@ impl FemSolver {
         }
     }
 
-    /// Assembles the last step's equations once more at the current fields, with the
+    /// Assembles the last step's residual once more at the current fields, with the
     /// stabilisation held: the reactions (boundary forces) are then those of the state
-    /// the step ended on, not of Newton's last iterate before its last correction.
+    /// the step ended on, not of Newton's last iterate before its last correction. The
+    /// Jacobian is not needed: the next step assembles its own.
     pub fn refresh_reactions(&mut self, grains: Option<&[ElementCoupling]>) {
         if self.last_dt <= 0.0 {
             return;
         }
         let constants = self.step_constants(self.last_dt);
-        self.assemble_at(&constants, false, grains);
+        self.assemble_at(&constants, false, false, grains);
     }
 
-    /// Assembles the Jacobian and residual at the current fields.
+    /// Assembles the residual, and the Jacobian if `jacobian`, at the current fields.
     fn assemble_at(
         &mut self,
         constants: &StepConstants,
         refresh_stabilisation: bool,
+        jacobian: bool,
         grains: Option<&[ElementCoupling]>,
     ) {
         assemble(
@@ -403,6 +406,7 @@ impl FemSolver {
                 conditions: &self.conditions,
                 refresh_stabilisation,
                 grains,
+                jacobian,
             },
             self.matrix.val_mut(),
             &mut self.system,

@@ -144,9 +144,9 @@ impl ElementCoupling {
     }
 
     /// Adds the pieces' Galerkin terms, exact (no quadrature: each is a point value at ξ_j),
-    /// to the residual and Jacobian of `kernel::element_system`.
+    /// to the residual of `kernel::element_system` and, if `JACOBIAN`, its Jacobian.
     #[allow(clippy::needless_range_loop)]
-    pub fn add_galerkin(
+    pub fn add_galerkin<const JACOBIAN: bool>(
         &self,
         tri: &P1Triangle,
         u: &[Vec2; 3],
@@ -168,6 +168,9 @@ impl ElementCoupling {
                 residual[3 * a + i] += force[i];
             }
             residual[3 * a + 2] -= g[a].dot(&flux);
+            if !JACOBIAN {
+                continue;
+            }
             for b in 0..3 {
                 for i in 0..2 {
                     jacobian[3 * a + i][3 * b + i] += self.drag[a][b];

@@ -6,6 +6,7 @@ mod cavity;
 mod common;
 mod coupling_side;
 mod jacobian_reuse;
+mod kernel;
 mod newton_stop;
 mod poiseuille;
 mod porous;

@@ -336,7 +336,7 @@ fn with_grains_the_coupled_continuity_is_restored() {
             .sum();
         let divergence: f64 = (0..3).map(|b| tri.grad[b].dot(&u[b])).sum();
         let mut residual = [0.0; 9];
-        e.add_galerkin(tri, &u, grad_p, &mut residual, &mut [[0.0; 9]; 9]);
+        e.add_galerkin::<true>(tri, &u, grad_p, &mut residual, &mut [[0.0; 9]; 9]);
         for a in 0..3 {
             rows[tri.nodes[a]] += tri.area / 3.0 * divergence + residual[3 * a + 2];
             scale = scale.max(residual[3 * a + 2].abs());
