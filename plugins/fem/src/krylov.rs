@@ -216,10 +216,13 @@ fn multiply(a: SparseColMatRef<'_, usize, f64>, layout: Layout, x: &[f64], y: &m
         Layout::Nodes => {
             for (b, xb) in x.chunks_exact(3).enumerate() {
                 let rows = a.row_idx_of_col_raw(3 * b);
-                let v = [0, 1, 2].map(|k| a.val_of_col(3 * b + k));
-                let blocks = v[0].chunks_exact(3).zip(v[1].chunks_exact(3));
-                for ((r, (v0, v1)), v2) in
-                    rows.chunks_exact(3).zip(blocks).zip(v[2].chunks_exact(3))
+                let (v0, v1, v2) = (
+                    a.val_of_col(3 * b),
+                    a.val_of_col(3 * b + 1),
+                    a.val_of_col(3 * b + 2),
+                );
+                let blocks = v0.chunks_exact(3).zip(v1.chunks_exact(3));
+                for ((r, (v0, v1)), v2) in rows.chunks_exact(3).zip(blocks).zip(v2.chunks_exact(3))
                 {
                     let y = &mut y[r[0]..r[0] + 3];
                     for i in 0..3 {
