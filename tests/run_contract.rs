@@ -58,9 +58,15 @@ fn unconverged_contact_solve_stops_the_run_readably() {
         stderr.contains("did not converge") && stderr.contains("after 2 retries"),
         "{stderr}"
     );
-    // The advice names the key that exists: the solver's own table.
+    // The advice names the key that exists: the solver's own table (a solve stopped
+    // after 4 sweeps was still converging).
     assert!(
         stderr.contains("raise contact.nscd.max_iterations"),
+        "{stderr}"
+    );
+    // The message names the contacts still listed, with their residuals.
+    assert!(
+        stderr.contains("contacts still listed after 4 sweeps (largest residuals: grain "),
         "{stderr}"
     );
     let summary: serde_json::Value =

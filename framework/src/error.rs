@@ -68,7 +68,8 @@ impl std::error::Error for InputError {}
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
     #[error(
-        "contact solve did not converge at t = {time:.6e} s (step {step}) after {retries} retries with smaller dt (last dt = {dt:.3e} s): residual {residual:.3e} m > tolerance {tolerance:.3e} m; raise contact.{solver}.max_iterations or lower case.dt_max"
+        "contact solve did not converge at t = {time:.6e} s (step {step}) after {retries} retries with smaller dt (last dt = {dt:.3e} s): residual {residual:.3e} m > tolerance {tolerance:.3e} m{detail}{}",
+        if *more_work_may_help { format!("; raise contact.{solver}.max_iterations or lower case.dt_max") } else { String::new() }
     )]
     NotConverged {
         /// The contact solver's name, whose table holds its iteration cap.
@@ -79,6 +80,9 @@ pub enum RunError {
         dt: f64,
         residual: f64,
         tolerance: f64,
+        /// "; " and the solver's account of the contacts left unsettled, or empty.
+        detail: String,
+        more_work_may_help: bool,
     },
     #[error("{stage}: grain {grain} has a non-finite {field} at t = {time:.6e} s (step {step})")]
     NonFinite {

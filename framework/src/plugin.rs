@@ -56,6 +56,16 @@ impl ContactReport {
     }
 }
 
+/// Why the last solve missed its tolerance, for the error that stops a run.
+#[derive(Clone, Debug, Default)]
+pub struct Unconverged {
+    /// The contacts left unsettled, named with their residuals, in the solver's words.
+    pub detail: String,
+    /// Whether a larger iteration cap or a smaller dt may help: false where the solve
+    /// stopped on contacts that more sweeps do not settle.
+    pub more_work_may_help: bool,
+}
+
 pub trait ContactSolver: Send {
     /// Corrects the velocities of `problem.grains`; fills `report`.
     fn solve(&mut self, problem: ContactProblem<'_>, report: &mut ContactReport);
@@ -63,6 +73,12 @@ pub trait ContactSolver: Send {
     /// The step just solved was rejected and will be solved again with a smaller dt:
     /// forget what it would have carried to the next step (warm start).
     fn reject_step(&mut self) {}
+
+    /// Why the last solve did not converge, if it did not; `None` (the default): the
+    /// solver says nothing more than its residual.
+    fn unconverged(&self) -> Option<Unconverged> {
+        None
+    }
 
     /// Counts of the solver's own work (its polishes, factorisations, why solves
     /// stopped unconverged), for `summary.json`'s `solver.contact_counters`. They cover

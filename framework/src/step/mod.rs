@@ -190,16 +190,23 @@ fn give_up(
     dt: f64,
 ) -> RunError {
     match rejection {
-        Rejection::NotConverged => RunError::NotConverged {
-            solver: sim.plugins.contact.clone(),
-            time: sim.state.time,
-            step: sim.state.steps,
-            retries,
-            dt,
-            // A solver that can miss its tolerance measures both.
-            residual: ws.report.residual.unwrap_or(f64::INFINITY),
-            tolerance: ws.report.tolerance.unwrap_or(0.0),
-        },
+        Rejection::NotConverged => {
+            let why = sim.contact.unconverged();
+            RunError::NotConverged {
+                solver: sim.plugins.contact.clone(),
+                time: sim.state.time,
+                step: sim.state.steps,
+                retries,
+                dt,
+                // A solver that can miss its tolerance measures both.
+                residual: ws.report.residual.unwrap_or(f64::INFINITY),
+                tolerance: ws.report.tolerance.unwrap_or(0.0),
+                detail: why
+                    .as_ref()
+                    .map_or(String::new(), |w| format!("; {}", w.detail)),
+                more_work_may_help: why.is_none_or(|w| w.more_work_may_help),
+            }
+        }
         Rejection::TooFast { max_speed } => RunError::Stage {
             stage: "time step",
             message: format!(

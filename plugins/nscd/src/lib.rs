@@ -11,6 +11,7 @@ mod params;
 mod polish;
 mod progress;
 mod solver;
+mod stuck;
 mod warm;
 mod worklist;
 

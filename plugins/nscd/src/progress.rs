@@ -1,5 +1,6 @@
 //! The residual's progress over the sweeps of one solve: when it has stalled, for the
-//! block solve of `block.rs`.
+//! block solve of a wedged grain, and when it has reached a plateau, for the Newton
+//! solve of the listed cluster (both in `block.rs`).
 
 /// A solve has stalled when its largest correction has not fallen below this fraction
 /// of its lowest mark over the last `STALL_WINDOW` sweeps, or a quarter of its sweeps if
@@ -8,18 +9,41 @@
 const STALL_FACTOR: f64 = 0.5;
 const STALL_WINDOW: u32 = 50;
 
+/// A plateau: the lowest mark has not halved over the last `PLATEAU_WINDOW` sweeps, or
+/// half the solve's sweeps if more, so that the cluster solves of one solve come at
+/// sweeps 400, 800, 1600, … and cost a few small factorisations at most. A plateau does
+/// not end the solve (no signal of the sweeps told the solves that spend the cap from
+/// those that converge late; BENCHMARKS.md, pareto_stress): a cluster solve that fails
+/// changes nothing.
+const PLATEAU_WINDOW: u32 = 400;
+
 pub struct Progress {
     sweeps: u32,
     mark: f64,
     mark_sweep: u32,
+    /// The window: at least `window` sweeps, or the solve's sweeps over `share`.
+    window: u32,
+    share: u32,
 }
 
 impl Progress {
+    /// The stall of `stalled` (for the block solve of a wedged grain).
     pub fn new() -> Self {
+        Self::with_window(STALL_WINDOW, 4)
+    }
+
+    /// The plateau of `stalled` (for the Newton solve of the listed cluster).
+    pub fn plateau() -> Self {
+        Self::with_window(PLATEAU_WINDOW, 2)
+    }
+
+    fn with_window(window: u32, share: u32) -> Self {
         Progress {
             sweeps: 0,
             mark: f64::INFINITY,
             mark_sweep: 0,
+            window,
+            share,
         }
     }
 
@@ -32,7 +56,7 @@ impl Progress {
             (self.mark, self.mark_sweep) = (largest, sweep);
             return false;
         }
-        if sweep - self.mark_sweep < (sweep / 4).max(STALL_WINDOW) {
+        if sweep - self.mark_sweep < (sweep / self.share).max(self.window) {
             return false;
         }
         (self.mark, self.mark_sweep) = (largest, sweep);

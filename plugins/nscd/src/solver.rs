@@ -19,10 +19,12 @@
 //! (`contact.nscd.sweeps`: or alternately top row first, symmetric Gauss–Seidel), which
 //! is deterministic and cache friendly.
 
+mod convergence;
 mod polishing;
 mod state;
 
 use sablier_framework::model::{Grains, perp};
+use sablier_framework::plugin::Unconverged;
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
 use crate::block::BlockSolve;
@@ -34,6 +36,7 @@ use crate::newton::NewtonSolve;
 use crate::params::{Convergence, NscdSettings, Polish, QUIET_DISPLACEMENT, Sweeps};
 use crate::polish::ActiveSetSolve;
 use crate::progress::Progress;
+use crate::stuck::Stuck;
 use crate::warm::WarmStart;
 use crate::worklist::{WORD, Worklist};
 
@@ -79,6 +82,7 @@ pub struct Nscd {
     warm: WarmStart,
     block: BlockSolve,
     counters: Counters,
+    stuck: Stuck,
 }
 
 /// Applies the impulse change (Δp_n, Δp_t) of `c` to its two bodies. The normal part is
@@ -193,6 +197,7 @@ impl Nscd {
             warm: WarmStart::default(),
             block: BlockSolve::default(),
             counters: Counters::default(),
+            stuck: Stuck::default(),
         }
     }
 
@@ -227,7 +232,8 @@ impl Nscd {
         self.steps_to_polish = self.steps_to_polish.saturating_sub(1);
         let mut sweep = 0u32;
         let sweep_cap = self.settings.max_iterations.saturating_mul(SWEEPS_PER_CAP);
-        let mut progress = Progress::new();
+        let (mut progress, mut plateau) = (Progress::new(), Progress::plateau());
+        let mut plateaued = false;
         while updates < budget && sweep < sweep_cap {
             let backward = self.settings.sweeps == Sweeps::Symmetric && sweep % 2 == 1;
             let (largest, swept) = if backward {
@@ -244,6 +250,10 @@ impl Nscd {
                 let (worklist, moved) = (&mut self.worklist, &mut self.moved);
                 self.block
                     .solve_wedged(worklist, contacts, bodies, moved, tolerance, frictionless);
+            }
+            if any && plateau.stalled(largest) {
+                plateaued = true;
+                self.solve_cluster(frictionless);
             }
             let due = sweep == next_polish;
             let polish = match self.settings.polish {
@@ -269,12 +279,15 @@ impl Nscd {
             }
         }
         // The last resort before the step is given up: Gauss–Seidel's active set is
-        // often right where its impulses still converge slowly (a deep chain).
+        // often right where its impulses still converge slowly (a deep chain), and
+        // otherwise the Newton solve may finish it (a sheared drum's network).
         match updates >= budget {
             true => self.counters.spent_budget += 1,
             false => self.counters.spent_sweeps += 1,
         }
-        let solved = self.settings.polish == Polish::Auto && self.polish(frictionless, false);
+        let listed = self.worklist.listed_contacts();
+        self.stuck.capture(listed, sweep, plateaued);
+        let solved = self.settings.polish == Polish::Auto && self.polish_at_cap(frictionless);
         self.polished_solves += solved as u64;
         self.counters.polished_at_cap += solved as u64;
         (updates, solved)
@@ -347,59 +360,6 @@ impl Nscd {
         self.polished_solves
     }
 
-    /// At an empty worklist: true if the solve has converged, otherwise the contacts to
-    /// solve again are listed.
-    fn converged_at_empty_worklist(&mut self, frictionless: bool) -> bool {
-        match self.settings.convergence {
-            Convergence::Local => !self.take_in_closing(frictionless),
-            Convergence::Verified => self.verify(frictionless),
-        }
-    }
-
-    /// Takes into the sweeps every far contact whose local solve would now correct more
-    /// than the tolerance; true if there was one.
-    fn take_in_closing(&mut self, frictionless: bool) -> bool {
-        let mut taken = false;
-        for (k, c) in self.set.contacts.iter().enumerate() {
-            if self.worklist.is_near(k) {
-                continue;
-            }
-            let (dpn, dpt) = local_solve(&self.bodies, c, self.settings.relaxation, frictionless);
-            if correction(c, dpn, dpt) > self.settings.tolerance {
-                self.worklist.take_in(k);
-                taken = true;
-            }
-        }
-        self.worklist.refresh_adjacency(&self.set.contacts);
-        taken
-    }
-
-    /// Evaluates every contact's local correction at the final velocities (without
-    /// applying it): the honest residual. Contacts above the tolerance are listed again.
-    fn verify(&mut self, frictionless: bool) -> bool {
-        let (tolerance, relaxation) = (self.settings.tolerance, self.settings.relaxation);
-        let mut converged = true;
-        for (k, c) in self.set.contacts.iter().enumerate() {
-            // Where neither body moved, the local solve is the last verification's: the
-            // same bits, so its residual stands (a sweep update that moved nothing
-            // corrected 0, which is then also the residual).
-            let residual = if self.moved[c.i as usize] || self.moved[c.j as usize] {
-                let (dpn, dpt) = local_solve(&self.bodies, c, relaxation, frictionless);
-                correction(c, dpn, dpt)
-            } else {
-                self.last_correction[k]
-            };
-            self.last_correction[k] = residual;
-            if residual > tolerance {
-                self.worklist.take_in(k);
-                converged = false;
-            }
-        }
-        self.worklist.refresh_adjacency(&self.set.contacts);
-        self.moved.fill(false);
-        converged
-    }
-
     fn finish(&self, grains: &mut Grains, report: &mut ContactReport) {
         store_bodies(&self.bodies, grains);
         let static_body = (self.bodies.len() - 1) as u32;
@@ -441,6 +401,7 @@ impl ContactSolver for Nscd {
             .detect(&scene, &self.bodies, problem.alert_distance);
         let count = self.set.len();
         report.contacts = count;
+        self.stuck.clear();
         if count > 0 {
             self.warm
                 .load(&mut self.set, problem.dt, self.settings.warm_start);
@@ -455,6 +416,11 @@ impl ContactSolver for Nscd {
                 // The honest residual at the final velocities, whatever stopped the loop
                 // (contacts left out of the sweeps included).
                 self.verify(frictionless);
+            }
+            if !converged {
+                let static_body = (self.bodies.len() - 1) as u32;
+                let (set, residual) = (&self.set, &self.last_correction);
+                self.stuck.name(set, residual, problem.walls, static_body);
             }
             report.updates = updates;
             report.iterations = updates as f64 / count as f64;
@@ -477,6 +443,10 @@ impl ContactSolver for Nscd {
             ldlt_factorisations: ls.factorisations,
             ldlt_analyses: ls.analyses,
         })
+    }
+
+    fn unconverged(&self) -> Option<Unconverged> {
+        self.stuck.unconverged()
     }
 
     fn reject_step(&mut self) {

@@ -1,6 +1,7 @@
 //! The polish of a Gauss–Seidel solve: the active-set solve (`polish.rs`), and where its
-//! candidate fails on a quiet converged step, the Newton solve (`newton.rs`); each
-//! result is kept only if the verification accepts it.
+//! candidate fails on a quiet converged step or a spent cap, the Newton solve
+//! (`newton.rs`); each result is kept only if the verification accepts it. And the
+//! Newton solve of the listed cluster at a plateau (`block.rs`).
 
 use super::{MAX_POLISH_BACKOFF, Nscd};
 
@@ -55,6 +56,32 @@ impl Nscd {
         }
         self.newton_first = newton && self.newton_polish(frictionless);
         self.newton_first
+    }
+
+    /// The polish of a spent cap: the active-set solve, then with `newton` the Newton
+    /// solve, each kept only if the verification accepts it (else Gauss–Seidel's
+    /// impulses are restored). It leaves the polish order of quiet steps
+    /// (`newton_first`) as it was: a flowing bed's spent cap says nothing of them.
+    pub(super) fn polish_at_cap(&mut self, frictionless: bool) -> bool {
+        let newton_first = self.newton_first;
+        self.newton_first = false;
+        let solved = self.polish(frictionless, false)
+            || (self.settings.newton && self.newton_polish(frictionless));
+        self.newton_first = newton_first;
+        solved
+    }
+
+    /// At a plateau of the sweeps: the Newton solve of the listed contacts and their
+    /// neighbours, the rest held (`BlockSolve::solve_cluster`).
+    pub(super) fn solve_cluster(&mut self, frictionless: bool) {
+        let tolerance = self.settings.tolerance;
+        let (contacts, bodies) = (&mut self.set.contacts, &mut self.bodies);
+        let (worklist, moved) = (&mut self.worklist, &mut self.moved);
+        self.counters.cluster_solves += 1;
+        let solved =
+            self.block
+                .solve_cluster(worklist, contacts, bodies, moved, tolerance, frictionless);
+        self.counters.cluster_solved += solved as u64;
     }
 
     /// After a polish that gave a `candidate`: true if it passes the verification;
