@@ -251,7 +251,10 @@ impl Nscd {
                 self.block
                     .solve_wedged(worklist, contacts, bodies, moved, tolerance, frictionless);
             }
-            plateaued |= any && plateau.stalled(largest);
+            if any && plateau.stalled(largest) {
+                plateaued = true;
+                self.solve_cluster(frictionless);
+            }
             let due = sweep == next_polish;
             let polish = match self.settings.polish {
                 Polish::Off => false,
