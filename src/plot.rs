@@ -79,6 +79,20 @@ pub struct ErrorBars {
     pub points: Vec<(f64, f64, f64)>,
 }
 
+/// A chart builder on `root` with `caption` and the margins of the line plots.
+fn framed<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, plotters::coord::Shift>,
+    caption: &str,
+) -> ChartBuilder<'a, 'static, DB> {
+    let mut builder = ChartBuilder::on(root);
+    builder
+        .caption(caption, ("sans-serif", 22))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80);
+    builder
+}
+
 /// Plots each curve's means against x with ± one standard error as bars, into `path`.
 pub fn error_bar_plot(
     path: &Path,
@@ -104,12 +118,8 @@ pub fn error_bar_plot(
     };
     let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(caption, ("sans-serif", 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(pad(x0, x1, 0.08), pad(y0, y1, 0.3))?;
+    let mut chart =
+        framed(&root, caption).build_cartesian_2d(pad(x0, x1, 0.08), pad(y0, y1, 0.3))?;
     chart
         .configure_mesh()
         .label_style(("sans-serif", 16))
@@ -246,15 +256,10 @@ pub fn log_log_plot(
     }
     let root = BitMapBackend::new(path, (900, 600)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(caption, ("sans-serif", 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(80)
-        .build_cartesian_2d(
-            (x0 / 1.5..x1 * 1.5).log_scale(),
-            (y0 / 2.0..y1 * 4.0).log_scale(),
-        )?;
+    let mut chart = framed(&root, caption).build_cartesian_2d(
+        (x0 / 1.5..x1 * 1.5).log_scale(),
+        (y0 / 2.0..y1 * 4.0).log_scale(),
+    )?;
     chart
         .configure_mesh()
         .label_style(("sans-serif", 16))
