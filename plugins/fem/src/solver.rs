@@ -250,7 +250,8 @@ impl FemSolver {
         for iteration in 1..=self.newton.max_iterations {
             let clock = Instant::now();
             let refresh = iteration == 1 || report.correction > STABILISATION_HELD_BELOW;
-            self.assemble_at(constants, refresh, true, grains);
+            let jacobian = assembles_jacobian(iteration, refresh);
+            self.assemble_at(constants, refresh, jacobian, grains);
             report.assembly_time += clock.elapsed().as_secs_f64();
             let settings = &self.linear.settings;
             let tolerance = match iteration {
@@ -341,8 +342,8 @@ impl FemSolver {
         self.linear.settings = settings;
     }
 
-    /// The Jacobian last assembled (constrained rows replaced): the residual-only
-    /// assembly of `refresh_reactions` leaves it.
+    /// The Jacobian last assembled (constrained rows replaced): a residual-only assembly
+    /// (`assembles_jacobian`, `refresh_reactions`) leaves it.
     pub fn jacobian(&self) -> SparseColMatRef<'_, usize, f64> {
         self.matrix.as_ref()
     }
@@ -436,6 +437,16 @@ impl FemSolver {
         }
         force
     }
+}
+
+/// Whether Newton's `iteration` assembles the Jacobian. The second one, when τ is held
+/// (the first correction was below `STABILISATION_HELD_BELOW`), keeps the first one's: a
+/// chord step J(u₀)⁻¹ r(u₁), which differs from Newton's correction by O(‖u₁ − u₀‖)
+/// relative, so its size answers the stopping test as Newton's does, and the error
+/// estimate holds for any contraction. Its residual is exact, so the solution is
+/// Newton's to the tolerance. Every later iteration is Newton's again.
+fn assembles_jacobian(iteration: usize, refresh: bool) -> bool {
+    iteration != 2 || refresh
 }
 
 /// The error left after a correction of relative size `current` that followed one of
