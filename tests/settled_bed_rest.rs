@@ -9,10 +9,10 @@
 //!
 //! The bed settles within about 1.3 to 1.6 s: a late rearrangement of a few grains
 //! comes earlier or later with the trajectory (at ρ_p = 1105 the same code moves until
-//! 1.55 s). The checks start at 1.4 s, or later at the first output from which every
-//! grain stays below 1e-6 m/s, which must come by 2 s (a margin of 0.4 s over the
-//! latest seen); a bed that jiggles at tolerance / dt never gets there. From then on
-//! the kinetic energy must fall at every output. The fluid comes to rest more slowly,
+//! 1.55 s, and a jolt at 1.7e-7 m/s can follow at 1.5 s). The checks start at 1.4 s,
+//! or later at the first output from which every grain stays below 1e-7 m/s (the end
+//! check's speed), which must come by 2 s; a bed that jiggles at tolerance / dt never
+//! gets there. From then on the kinetic energy must fall at every output. The fluid comes to rest more slowly,
 //! its largest
 //! speed falling by about e every 1.1 s: below 1e-6 m/s from 6.5 s (ratio 1.1) and
 //! 8.7 s (ratio 1000). The runs are 8 s and 10 s, and the fluid is checked at their end.
@@ -31,7 +31,7 @@ const SETTLING: f64 = 1.4;
 const SETTLED_BY: f64 = 2.0;
 
 /// The grain speed of a bed at rest, m/s.
-const REST_SPEED: f64 = 1e-6;
+const REST_SPEED: f64 = 1e-7;
 
 /// The kinetic energy below which it is round-off of the solve at rest: in a 10 s run
 /// at ratio 1.1 it fell at every output down to 4e-24 J (4.8 s), then wandered within a

@@ -21,9 +21,6 @@ pub struct Counters {
     /// Newton solves tried, and accepted by the verification.
     pub newton_solves: u64,
     pub newton_solved: u64,
-    /// Newton solves of the listed cluster at a plateau (`block.rs`), tried and solved.
-    pub cluster_solves: u64,
-    pub cluster_solved: u64,
 }
 
 /// An unconverged solve is near when its residual is within this many tolerances.
@@ -42,8 +39,6 @@ impl Counters {
             ("polished_at_cap", self.polished_at_cap),
             ("polish_lu_factorisations", work.lu_factorisations),
             ("newton_solves", self.newton_solves),
-            ("cluster_solves", self.cluster_solves),
-            ("cluster_solved", self.cluster_solved),
             ("newton_solved", self.newton_solved),
             ("newton_iterations", work.newton_iterations),
             ("newton_ldlt_factorisations", work.ldlt_factorisations),

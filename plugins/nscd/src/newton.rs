@@ -80,10 +80,6 @@ pub struct NewtonSolve {
     pub iterations: u64,
     /// The round-off floor (m) at which the last stagnating solve stopped; 0 if none.
     pub floor: f64,
-    /// Keep going after a start of damped steps (`DAMPED_FROM_START`): set for the
-    /// solves of a small cluster (`block.rs`), where the rule, measured on whole beds,
-    /// gave up on clusters that a few more iterations solved. Default: false.
-    pub persistent: bool,
 }
 
 /// ψ and the largest local correction (m) at the current velocities.
@@ -196,7 +192,7 @@ impl NewtonSolve {
             let step = accepted.map_or(0.0, |(_, _, step)| step);
             damped = if step <= DAMPED { damped + 1 } else { 0 };
             from_start &= step <= DAMPED_FROM_START;
-            let hopeless = !self.persistent && from_start && iteration + 1 >= MAX_DAMPED;
+            let hopeless = from_start && iteration + 1 >= MAX_DAMPED;
             let go_on = match accepted {
                 Some((p, l, step)) => {
                     self.accept(active, (&mut psi, &mut largest), (p, l, step), tolerance)

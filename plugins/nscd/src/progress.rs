@@ -1,6 +1,6 @@
 //! The residual's progress over the sweeps of one solve: when it has stalled, for the
-//! block solve of a wedged grain, and when it has reached a plateau, for the Newton
-//! solve of the listed cluster (both in `block.rs`).
+//! block solve of a wedged grain (`block.rs`), and when it has reached a plateau, for
+//! the error that stops a run (`stuck.rs`).
 
 /// A solve has stalled when its largest correction has not fallen below this fraction
 /// of its lowest mark over the last `STALL_WINDOW` sweeps, or a quarter of its sweeps if
@@ -10,11 +10,9 @@ const STALL_FACTOR: f64 = 0.5;
 const STALL_WINDOW: u32 = 50;
 
 /// A plateau: the lowest mark has not halved over the last `PLATEAU_WINDOW` sweeps, or
-/// half the solve's sweeps if more, so that the cluster solves of one solve come at
-/// sweeps 400, 800, 1600, … and cost a few small factorisations at most. A plateau does
-/// not end the solve (no signal of the sweeps told the solves that spend the cap from
-/// those that converge late; BENCHMARKS.md, pareto_stress): a cluster solve that fails
-/// changes nothing.
+/// half the solve's sweeps if more. It does not end the solve: on the drums and the
+/// resting pile it also fires on solves that converge later (the rule on all of them
+/// killed 424 of the 2894 that converge on the drum at Fr 2).
 const PLATEAU_WINDOW: u32 = 400;
 
 pub struct Progress {
@@ -32,7 +30,7 @@ impl Progress {
         Self::with_window(STALL_WINDOW, 4)
     }
 
-    /// The plateau of `stalled` (for the Newton solve of the listed cluster).
+    /// The plateau of `stalled`.
     pub fn plateau() -> Self {
         Self::with_window(PLATEAU_WINDOW, 2)
     }

@@ -251,10 +251,7 @@ impl Nscd {
                 self.block
                     .solve_wedged(worklist, contacts, bodies, moved, tolerance, frictionless);
             }
-            if any && plateau.stalled(largest) {
-                plateaued = true;
-                self.solve_cluster(frictionless);
-            }
+            plateaued |= any && plateau.stalled(largest);
             let due = sweep == next_polish;
             let polish = match self.settings.polish {
                 Polish::Off => false,

@@ -1,7 +1,6 @@
 //! The polish of a Gauss–Seidel solve: the active-set solve (`polish.rs`), and where its
 //! candidate fails on a quiet converged step or a spent cap, the Newton solve
-//! (`newton.rs`); each result is kept only if the verification accepts it. And the
-//! Newton solve of the listed cluster at a plateau (`block.rs`).
+//! (`newton.rs`); each result is kept only if the verification accepts it.
 
 use super::{MAX_POLISH_BACKOFF, Nscd};
 
@@ -69,19 +68,6 @@ impl Nscd {
             || (self.settings.newton && self.newton_polish(frictionless));
         self.newton_first = newton_first;
         solved
-    }
-
-    /// At a plateau of the sweeps: the Newton solve of the listed contacts and their
-    /// neighbours, the rest held (`BlockSolve::solve_cluster`).
-    pub(super) fn solve_cluster(&mut self, frictionless: bool) {
-        let tolerance = self.settings.tolerance;
-        let (contacts, bodies) = (&mut self.set.contacts, &mut self.bodies);
-        let (worklist, moved) = (&mut self.worklist, &mut self.moved);
-        self.counters.cluster_solves += 1;
-        let solved =
-            self.block
-                .solve_cluster(worklist, contacts, bodies, moved, tolerance, frictionless);
-        self.counters.cluster_solved += solved as u64;
     }
 
     /// After a polish that gave a `candidate`: true if it passes the verification;
