@@ -134,6 +134,7 @@ fn run_bed(grains: usize) -> Bed {
     };
     let summary = sablier::framework::run::run(&mut sim, &out, &case, &mut progress)
         .unwrap_or_else(|e| panic!("{}: {e}", case.display()));
+    let series = common::Series::read(&out.join("series.csv"));
     let solver = &summary.solver;
     let updates = solver.contact_updates + solver.rejected_updates;
     let tolerance = solver.tolerance.expect("NSCD has a tolerance");
@@ -149,15 +150,14 @@ fn run_bed(grains: usize) -> Bed {
         rested,
         retried_steps: solver.retried_steps,
         rejected_share: solver.rejected_updates as f64 / updates.max(1) as f64,
-        max_overlap_over_tolerance: max_overlap(&out) / tolerance,
-        energy_ratios: energy_ratios(&out, [settle_time, settle_time + REST_TIME]),
+        max_overlap_over_tolerance: max_overlap(&series) / tolerance,
+        energy_ratios: energy_ratios(&series, [settle_time, settle_time + REST_TIME]),
         status: summary.error.clone().unwrap_or(summary.status.clone()),
     }
 }
 
-/// The largest overlap at any output of the run in `out`.
-fn max_overlap(out: &Path) -> f64 {
-    let series = common::Series::read(&out.join("series.csv"));
+/// The largest overlap at any output of a run's `series`.
+fn max_overlap(series: &common::Series) -> f64 {
     series
         .numbers("max_penetration")
         .into_iter()
@@ -166,8 +166,7 @@ fn max_overlap(out: &Path) -> f64 {
 
 /// The kinetic energy over its peak at the outputs at `times` (NaN where the run stopped
 /// before).
-fn energy_ratios(out: &Path, times: [f64; 2]) -> [f64; 2] {
-    let series = common::Series::read(&out.join("series.csv"));
+fn energy_ratios(series: &common::Series, times: [f64; 2]) -> [f64; 2] {
     let (t, energy) = (series.numbers("t"), series.numbers("kinetic_energy"));
     let peak = energy.iter().copied().fold(0.0, f64::max);
     times.map(|time| {

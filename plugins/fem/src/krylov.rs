@@ -34,9 +34,9 @@ pub struct Gmres {
     rotated_rhs: Vec<f64>,
     coefficients: Vec<f64>,
     residual: Vec<f64>,
-    /// The row indices last checked by `layout` (address, length) and the answer: a
-    /// Newton step's Jacobians share one pattern.
-    blocks: Option<(usize, usize, Layout)>,
+    /// The row indices last checked by `node_blocks` (address, length) and the answer:
+    /// a Newton step's Jacobians share one pattern.
+    blocks: Option<(usize, usize, bool)>,
 }
 
 impl Gmres {
@@ -76,12 +76,12 @@ impl Gmres {
         let m = self.max_iterations;
         let rows = jacobian.row_idx();
         let key = (rows.as_ptr() as usize, rows.len());
-        let shape = match self.blocks {
-            Some((address, len, shape)) if (address, len) == key => shape,
+        let blocked = match self.blocks {
+            Some((address, len, blocked)) if (address, len) == key => blocked,
             _ => {
-                let shape = layout(jacobian);
-                self.blocks = Some((key.0, key.1, shape));
-                shape
+                let blocked = node_blocks(jacobian);
+                self.blocks = Some((key.0, key.1, blocked));
+                blocked
             }
         };
         let beta = norm(b);
@@ -93,7 +93,7 @@ impl Gmres {
                 converged: true,
             };
         }
-        multiply(jacobian, shape, delta, &mut self.residual);
+        multiply(jacobian, blocked, delta, &mut self.residual);
         for (r, &bi) in self.residual.iter_mut().zip(b) {
             *r = bi - *r;
         }
@@ -123,7 +123,7 @@ impl Gmres {
             z.copy_from_slice(&done[k * n..]);
             precondition(z);
             let w = &mut rest[..n];
-            multiply(jacobian, shape, z, w);
+            multiply(jacobian, blocked, z, w);
             let h = &mut self.hessenberg[k * (m + 1)..(k + 1) * (m + 1)];
             for (i, v) in done.chunks_exact(n).enumerate() {
                 h[i] = dot(w, v);
@@ -160,7 +160,7 @@ impl Gmres {
             }
         }
         self.combine(steps, n, delta);
-        multiply(jacobian, shape, delta, &mut self.residual);
+        multiply(jacobian, blocked, delta, &mut self.residual);
         for (r, &bi) in self.residual.iter_mut().zip(b) {
             *r = bi - *r;
         }
@@ -192,71 +192,46 @@ impl Gmres {
     }
 }
 
-/// How `multiply` walks the matrix (`crate::pattern`'s layout, checked once per pattern).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Layout {
-    /// Every column's rows come in triples 3 a, 3 a + 1, 3 a + 2, and columns 3 b,
-    /// 3 b + 1, 3 b + 2 hold the same rows: 3 × 3 node blocks.
-    Nodes,
-    /// Rows in triples, columns of a node not known to agree.
-    Rows,
-    /// Any pattern.
-    Entries,
-}
-
 /// y = A x with each y_i summed over its columns in increasing order, one product
 /// added at a time: the order of operations of faer's `sparse_dense_matmul` (column by
 /// column, each column's entries in storage order), so the same bits. With node blocks
-/// one row index serves nine entries and three columns go through y together; a row's
-/// terms still come in column order.
-fn multiply(a: SparseColMatRef<'_, usize, f64>, layout: Layout, x: &[f64], y: &mut [f64]) {
+/// (`node_blocks`) one row index serves nine entries and three columns go through y
+/// together; a row's terms still come in column order.
+fn multiply(a: SparseColMatRef<'_, usize, f64>, blocked: bool, x: &[f64], y: &mut [f64]) {
     assert!(a.ncols() == x.len() && a.nrows() == y.len());
     y.fill(0.0);
-    match layout {
-        Layout::Nodes => {
-            for (b, xb) in x.chunks_exact(3).enumerate() {
-                let rows = a.row_idx_of_col_raw(3 * b);
-                let (v0, v1, v2) = (
-                    a.val_of_col(3 * b),
-                    a.val_of_col(3 * b + 1),
-                    a.val_of_col(3 * b + 2),
-                );
-                let blocks = v0.chunks_exact(3).zip(v1.chunks_exact(3));
-                for ((r, (v0, v1)), v2) in rows.chunks_exact(3).zip(blocks).zip(v2.chunks_exact(3))
-                {
-                    let y = &mut y[r[0]..r[0] + 3];
-                    for i in 0..3 {
-                        y[i] += v0[i] * xb[0];
-                        y[i] += v1[i] * xb[1];
-                        y[i] += v2[i] * xb[2];
-                    }
-                }
+    if !blocked {
+        for (j, &xj) in x.iter().enumerate() {
+            let (rows, values) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
+            for (&i, &v) in rows.iter().zip(values) {
+                y[i] += v * xj;
             }
         }
-        Layout::Rows => {
-            for (j, &xj) in x.iter().enumerate() {
-                let (rows, values) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
-                for (r, v) in rows.chunks_exact(3).zip(values.chunks_exact(3)) {
-                    let y = &mut y[r[0]..r[0] + 3];
-                    y[0] += v[0] * xj;
-                    y[1] += v[1] * xj;
-                    y[2] += v[2] * xj;
-                }
-            }
-        }
-        Layout::Entries => {
-            for (j, &xj) in x.iter().enumerate() {
-                let (rows, values) = (a.row_idx_of_col_raw(j), a.val_of_col(j));
-                for (&i, &v) in rows.iter().zip(values) {
-                    y[i] += v * xj;
-                }
+        return;
+    }
+    for (b, xb) in x.chunks_exact(3).enumerate() {
+        let rows = a.row_idx_of_col_raw(3 * b);
+        let (v0, v1, v2) = (
+            a.val_of_col(3 * b),
+            a.val_of_col(3 * b + 1),
+            a.val_of_col(3 * b + 2),
+        );
+        let blocks = v0.chunks_exact(3).zip(v1.chunks_exact(3));
+        for ((r, (v0, v1)), v2) in rows.chunks_exact(3).zip(blocks).zip(v2.chunks_exact(3)) {
+            let y = &mut y[r[0]..r[0] + 3];
+            for i in 0..3 {
+                y[i] += v0[i] * xb[0];
+                y[i] += v1[i] * xb[1];
+                y[i] += v2[i] * xb[2];
             }
         }
     }
 }
 
-/// The layout of `a`'s pattern.
-fn layout(a: SparseColMatRef<'_, usize, f64>) -> Layout {
+/// Whether `a` is made of 3 × 3 node blocks (`crate::pattern`'s layout): every column's
+/// rows come in triples 3 a, 3 a + 1, 3 a + 2, and columns 3 b, 3 b + 1, 3 b + 2 hold
+/// the same rows.
+fn node_blocks(a: SparseColMatRef<'_, usize, f64>) -> bool {
     let triples = a.nrows() % 3 == 0
         && (0..a.ncols()).all(|j| {
             let rows = a.row_idx_of_col_raw(j);
@@ -265,16 +240,12 @@ fn layout(a: SparseColMatRef<'_, usize, f64>) -> Layout {
                     .chunks_exact(3)
                     .all(|r| r[0] % 3 == 0 && r[1] == r[0] + 1 && r[2] == r[0] + 2)
         });
-    let nodes = a.ncols() % 3 == 0
+    triples
+        && a.ncols() % 3 == 0
         && (0..a.ncols() / 3).all(|b| {
             let rows = a.row_idx_of_col_raw(3 * b);
             (1..3).all(|k| a.row_idx_of_col_raw(3 * b + k) == rows)
-        });
-    match (triples, nodes) {
-        (true, true) => Layout::Nodes,
-        (true, false) => Layout::Rows,
-        _ => Layout::Entries,
-    }
+        })
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -346,10 +317,10 @@ mod tests {
             }
         }
         let a = SparseColMat::<usize, f64>::try_new_from_triplets(9, 9, &triplets).unwrap();
-        assert_eq!(layout(a.as_ref()), Layout::Nodes);
+        assert!(node_blocks(a.as_ref()));
         let x: Vec<f64> = (0..9).map(|i| (i as f64 * 1.3).cos() * 1e3).collect();
         let (mut ours, mut theirs) = (vec![0.0; 9], vec![0.0; 9]);
-        multiply(a.as_ref(), Layout::Nodes, &x, &mut ours);
+        multiply(a.as_ref(), true, &x, &mut ours);
         sparse_dense_matmul(
             MatMut::from_column_major_slice_mut(&mut theirs, 9, 1),
             Accum::Replace,
@@ -363,13 +334,11 @@ mod tests {
                 .zip(&theirs)
                 .all(|(p, q)| p.to_bits() == q.to_bits())
         );
-        for layout in [Layout::Rows, Layout::Entries] {
-            multiply(a.as_ref(), layout, &x, &mut ours);
-            assert!(
-                ours.iter()
-                    .zip(&theirs)
-                    .all(|(p, q)| p.to_bits() == q.to_bits())
-            );
-        }
+        multiply(a.as_ref(), false, &x, &mut ours);
+        assert!(
+            ours.iter()
+                .zip(&theirs)
+                .all(|(p, q)| p.to_bits() == q.to_bits())
+        );
     }
 }

@@ -13,6 +13,11 @@ use crate::grouping;
 /// Marks a wall contact's key; wall keys sort after every grain–grain key.
 pub const WALL_FLAG: u64 = 1 << 63;
 
+/// The wall of a contact's `key` (`ContactSet::key`), or None between two grains.
+pub fn wall_of(key: u64) -> Option<usize> {
+    (key & WALL_FLAG != 0).then_some((key & 0xFFFF_FFFF) as usize)
+}
+
 /// What the solver reads and writes of a body, packed so that one contact update touches
 /// two cache lines of bodies.
 #[derive(Clone, Copy, Debug, Default)]

@@ -28,9 +28,7 @@ use sablier_framework::plugin::Unconverged;
 use sablier_framework::{ContactProblem, ContactReport, ContactSolver};
 
 use crate::block::BlockSolve;
-use crate::contacts::{
-    Contact, ContactSet, Scene, SolverBody, WALL_FLAG, load_bodies, store_bodies,
-};
+use crate::contacts::{Contact, ContactSet, Scene, SolverBody, load_bodies, store_bodies, wall_of};
 use crate::counters::{self, Counters};
 use crate::newton::NewtonSolve;
 use crate::params::{Convergence, NscdSettings, Polish, QUIET_DISPLACEMENT, Sweeps};
@@ -359,20 +357,18 @@ impl Nscd {
 
     fn finish(&self, grains: &mut Grains, report: &mut ContactReport) {
         store_bodies(&self.bodies, grains);
-        let static_body = (self.bodies.len() - 1) as u32;
         for (c, &key) in self.set.contacts.iter().zip(&self.set.key) {
             if c.normal_impulse <= 0.0 {
                 continue;
             }
             report.active_contacts += 1;
             report.contacts_per_grain[c.i as usize] += 1;
-            if c.j == static_body {
-                debug_assert!(key & WALL_FLAG != 0);
-                let wall = (key & 0xFFFF_FFFF) as usize;
-                report.wall_impulse[wall] +=
-                    c.normal_impulse * c.normal + c.tangent_impulse * perp(c.normal);
-            } else {
-                report.contacts_per_grain[c.j as usize] += 1;
+            match wall_of(key) {
+                Some(wall) => {
+                    report.wall_impulse[wall] +=
+                        c.normal_impulse * c.normal + c.tangent_impulse * perp(c.normal)
+                }
+                None => report.contacts_per_grain[c.j as usize] += 1,
             }
         }
     }
@@ -415,9 +411,8 @@ impl ContactSolver for Nscd {
                 self.verify(frictionless);
             }
             if !converged {
-                let static_body = (self.bodies.len() - 1) as u32;
-                let (set, residual) = (&self.set, &self.last_correction);
-                self.stuck.name(set, residual, problem.walls, static_body);
+                self.stuck
+                    .name(&self.set, &self.last_correction, problem.walls);
             }
             report.updates = updates;
             report.iterations = updates as f64 / count as f64;

@@ -6,7 +6,7 @@
 use sablier_framework::model::Wall;
 use sablier_framework::plugin::Unconverged;
 
-use crate::contacts::{ContactSet, WALL_FLAG};
+use crate::contacts::{ContactSet, wall_of};
 
 /// Contacts named in the message, by residual.
 const NAMED: usize = 3;
@@ -40,22 +40,20 @@ impl Stuck {
 
     /// The solve is given up: names the captured contacts with the largest verified
     /// `residual`s (m).
-    pub fn name(&mut self, set: &ContactSet, residual: &[f64], walls: &[Wall], static_body: u32) {
-        let mut listed = self.listed.clone();
+    pub fn name(&mut self, set: &ContactSet, residual: &[f64], walls: &[Wall]) {
+        let listed = &mut self.listed;
         listed.sort_by(|&a, &b| residual[b].total_cmp(&residual[a]).then(a.cmp(&b)));
         let named: Vec<String> = listed
             .iter()
             .take(NAMED)
             .map(|&k| {
                 let c = &set.contacts[k];
-                let with = if c.j == static_body {
-                    let wall = (set.key[k] & !WALL_FLAG & 0xFFFF_FFFF) as usize;
-                    format!(
+                let with = match wall_of(set.key[k]) {
+                    Some(wall) => format!(
                         "wall `{}`",
                         walls.get(wall).map_or("?", |w| w.name.as_str())
-                    )
-                } else {
-                    format!("grain {}", c.j)
+                    ),
+                    None => format!("grain {}", c.j),
                 };
                 format!("grain {} and {with} {:.3e} m", c.i, residual[k])
             })
@@ -89,13 +87,12 @@ impl Stuck {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::contacts::Contact;
+    use crate::contacts::{Contact, WALL_FLAG};
     use sablier_framework::Vec2;
     use sablier_framework::model::{WallMotion, WallShape};
 
     #[test]
     fn names_the_listed_contacts_by_residual_and_hints_only_on_the_budget() {
-        let static_body = 5;
         let mut set = ContactSet::default();
         for (i, j, key) in [
             (0, 1, 1u64),
@@ -129,7 +126,7 @@ mod tests {
         let mut stuck = Stuck::default();
         assert!(stuck.unconverged().is_none());
         stuck.capture([1, 2].into_iter(), 8000, true);
-        stuck.name(&set, &residual, &walls, static_body);
+        stuck.name(&set, &residual, &walls);
         let why = stuck.unconverged().expect("an account");
         assert_eq!(
             why.detail,
@@ -138,7 +135,7 @@ mod tests {
         );
         assert!(!why.more_work_may_help);
         stuck.capture([0].into_iter(), 4, false);
-        stuck.name(&set, &residual, &walls, static_body);
+        stuck.name(&set, &residual, &walls);
         let why = stuck.unconverged().unwrap();
         assert!(
             why.detail
